@@ -1,0 +1,437 @@
+//! Per-surface aerodynamics: lift, drag and pitching moment of one panel.
+//!
+//! # The physics
+//!
+//! pfc describes an aircraft as a list of flat panels (wing halves, tailplane, fin, ...), not as one
+//! set of stability derivatives. Each panel sees the air at its own angle of attack and produces a
+//! force at its own position, so a tailplane pitches and a wingtip rolls without any derivative being
+//! written down. For a panel with chord `c`, span `b`, area `S = c·b` and air density `ρ`:
+//!
+//! | quantity | formula | unit |
+//! |---|---|---|
+//! | dynamic pressure | q = ½·ρ·\|v\|² | Pa |
+//! | angle of attack | α = atan2(−v·n, v·f), in (−180°, 180°] | rad |
+//! | lift | L = Cl·q·S, perpendicular to v, in the plane of v and n | N |
+//! | drag | D = Cd·q·S, along −v̂ | N |
+//! | pitching moment | M = Cm·q·S·c about the span axis f × n (Khan & Nahon only) | N·m |
+//!
+//! `v` is the panel's velocity relative to the air mass, `f` the chord's forward direction and `n`
+//! the panel normal (its lift side). α is positive when the air meets the lower (−n) side.
+//!
+//! Two lift models are available, chosen per surface with [`LiftModel`]:
+//!
+//! - [`LiftModel::Spec`], the model of the original add-on: a linear lift curve between the stall
+//!   angles, blended over 15° into the flat-plate `Cl = 2·sin α·cos α`, and
+//!   `Cd = Cf + Cl²/(π·AR·e) + k·sin²α`. Cheap and forgiving. Its drag at 90° is only `Cf + k`
+//!   (0.52 by default), far below a real plate's 1.2–2.0: by design, it is a game model.
+//! - [`LiftModel::KhanNahon`], Khan & Nahon, *Real-time modeling of agile fixed-wing UAV
+//!   aerodynamics* (ICUAS 2015): a finite-wing lift slope, flap effectiveness from thin-airfoil
+//!   theory, a normal-force model in the deep stall and a pitching moment. Its deep-stall normal force
+//!   lands within 15 % of measured flat plates. Known limitation: before the stall its drag due to lift
+//!   comes from the tilt of the normal force and is larger than `Cl²/(π·AR·e)`.
+//!
+//! Control surfaces enter as a deflection `δ` (rad). The spec model adds `δ·E` to α, with `E` the
+//! fraction of the chord that moves; Khan & Nahon turns `δ` into a lift increment and shifted stall
+//! angles.
+//!
+//! Both models are evaluated over the full ±180°, so reverse flow is not mistaken for forward flow
+//! (the original add-on limited α to ±90°). When the flow runs exactly along the normal, the lift
+//! direction is undefined: the lift is zero there, and the drag is kept (the original dropped both).
+
+use crate::math::{self, PI, Real, Vec3};
+
+/// Below this airspeed at the panel a surface makes no force, m/s (REFERENCE §2.1 step 1).
+pub const MIN_SURFACE_AIRSPEED: Real = 0.1;
+/// Control deflection limit applied to every surface, rad (±45°, REFERENCE §2.1 step 4).
+pub const MAX_DEFLECTION: Real = 45.0 * math::DEG_TO_RAD;
+/// Width of the spec model's post-stall blend into the flat plate, rad (15°).
+pub const SPEC_STALL_BLEND: Real = 15.0 * math::DEG_TO_RAD;
+/// Khan & Nahon: deflection limit of the flap model, rad (±50°).
+pub const KN_MAX_DEFLECTION: Real = 50.0 * math::DEG_TO_RAD;
+/// Khan & Nahon: largest flap chord fraction the thin-airfoil flap model accepts.
+pub const KN_MAX_FLAP_FRACTION: Real = 0.4;
+/// Khan & Nahon: the stall transition width at zero deflection, rad (10°).
+pub const KN_TRANSITION: Real = 10.0 * math::DEG_TO_RAD;
+/// Khan & Nahon: how much the transition narrows or widens at the full ±50° deflection, rad (5°).
+pub const KN_TRANSITION_SPREAD: Real = 5.0 * math::DEG_TO_RAD;
+/// A lift direction shorter than this (flow along the normal or along the span) means no lift.
+const LIFT_DIRECTION_EPS: Real = 1.0e-6;
+
+/// Which lift and drag model a surface uses.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(rename_all = "snake_case"))]
+pub enum LiftModel {
+    /// The original add-on's model (REFERENCE §2.1). The default.
+    #[default]
+    Spec,
+    /// Khan & Nahon 2015 (REFERENCE §2.2).
+    KhanNahon,
+}
+
+/// The aerodynamic constants of one panel, in SI units, ready to evaluate.
+///
+/// Built by [`crate::aircraft::AircraftDef::validate`] from a [`crate::aircraft::SurfaceDef`];
+/// construct it yourself only to study one surface.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct AeroParams {
+    /// Lift model.
+    pub model: LiftModel,
+    /// Chord c, m.
+    pub chord: Real,
+    /// Area S = c·b, m².
+    pub area: Real,
+    /// Aspect ratio AR used by the induced-drag and finite-wing terms (dimensionless).
+    pub aspect_ratio: Real,
+    /// Lift-curve slope a, per rad (for Khan & Nahon, the 2-D slope a2D before correction).
+    pub lift_slope: Real,
+    /// Zero-lift drag coefficient Cf (dimensionless).
+    pub skin_friction: Real,
+    /// Zero-lift angle of attack α0, rad.
+    pub zero_lift_aoa: Real,
+    /// Positive stall angle αs+, rad.
+    pub stall_high: Real,
+    /// Negative stall angle αs−, rad.
+    pub stall_low: Real,
+    /// Fraction E of the chord that moves (0 = fixed surface).
+    pub flap_fraction: Real,
+    /// Span efficiency e (Oswald).
+    pub efficiency: Real,
+    /// Post-stall drag factor k of the spec model.
+    pub post_stall_drag: Real,
+}
+
+impl AeroParams {
+    /// REFERENCE §2's default panel (chord 4.5 m, span 8 m, a = 5.5 /rad, ...) with the given model.
+    pub fn reference(model: LiftModel) -> Self {
+        let (chord, span) = (4.5, 8.0);
+        Self {
+            model,
+            chord,
+            area: chord * span,
+            aspect_ratio: span / chord,
+            lift_slope: 5.5,
+            skin_friction: 0.02,
+            zero_lift_aoa: 0.0,
+            stall_high: math::rad(15.0),
+            stall_low: math::rad(-15.0),
+            flap_fraction: 0.0,
+            efficiency: 0.85,
+            post_stall_drag: 0.5,
+        }
+    }
+}
+
+/// Dimensionless coefficients of a panel at one angle of attack.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Coefficients {
+    /// Lift coefficient Cl.
+    pub cl: Real,
+    /// Drag coefficient Cd (never negative).
+    pub cd: Real,
+    /// Pitching-moment coefficient Cm about the quarter chord (0 for the spec model).
+    pub cm: Real,
+}
+
+/// Lift, drag and moment coefficients at angle of attack `alpha` (rad) and deflection `delta` (rad).
+///
+/// `delta` is clamped to ±45° ([`MAX_DEFLECTION`]) here, whatever the caller passed.
+pub fn coefficients(p: &AeroParams, alpha: Real, delta: Real) -> Coefficients {
+    let delta = math::clamp(delta, -MAX_DEFLECTION, MAX_DEFLECTION);
+    match p.model {
+        LiftModel::Spec => spec_coefficients(p, alpha, delta),
+        LiftModel::KhanNahon => khan_nahon_coefficients(p, alpha, delta),
+    }
+}
+
+/// The flat-plate lift coefficient 2·sin α·cos α = sin 2α.
+#[inline]
+fn flat_plate_cl(alpha: Real) -> Real {
+    2.0 * math::sin(alpha) * math::cos(alpha)
+}
+
+/// REFERENCE §2.1, steps 4 to 6.
+fn spec_coefficients(p: &AeroParams, alpha: Real, delta: Real) -> Coefficients {
+    let a_eff = alpha + delta * p.flap_fraction;
+    let cl = if a_eff >= p.stall_low && a_eff <= p.stall_high {
+        p.lift_slope * (a_eff - p.zero_lift_aoa)
+    } else {
+        let stall = if a_eff > p.stall_high {
+            p.stall_high
+        } else {
+            p.stall_low
+        };
+        let cl_stall = p.lift_slope * (stall - p.zero_lift_aoa);
+        let past = math::abs(a_eff - stall);
+        let flat = flat_plate_cl(a_eff);
+        if past >= SPEC_STALL_BLEND {
+            flat
+        } else {
+            let b = 0.5 + 0.5 * math::cos(PI * past / SPEC_STALL_BLEND);
+            b * cl_stall + (1.0 - b) * flat
+        }
+    };
+    let induced = if p.aspect_ratio > 0.0 && p.efficiency > 0.0 {
+        cl * cl / (PI * p.aspect_ratio * p.efficiency)
+    } else {
+        0.0
+    };
+    let s = math::sin(a_eff);
+    Coefficients {
+        cl,
+        cd: p.skin_friction + induced + p.post_stall_drag * s * s,
+        cm: 0.0,
+    }
+}
+
+/// Khan & Nahon's finite-wing lift slope: a = a2D·AR / (AR + 2·(AR + 4)/(AR + 2)).
+pub fn kn_corrected_slope(lift_slope_2d: Real, aspect_ratio: Real) -> Real {
+    let ar = aspect_ratio;
+    lift_slope_2d * ar / (ar + 2.0 * (ar + 4.0) / (ar + 2.0))
+}
+
+/// Thin-airfoil flap effectiveness τ = 1 − (θ − sin θ)/π with θ = acos(2E − 1), E clamped to
+/// [0, 0.4].
+pub fn kn_flap_effectiveness(flap_fraction: Real) -> Real {
+    let e = math::clamp(flap_fraction, 0.0, KN_MAX_FLAP_FRACTION);
+    let theta = math::acos(math::clamp(2.0 * e - 1.0, -1.0, 1.0));
+    1.0 - (theta - math::sin(theta)) / PI
+}
+
+/// Viscous flap factor η: 0.8 up to 10° of deflection, falling linearly to 0.4 at 60°.
+pub fn kn_viscous_factor(delta: Real) -> Real {
+    let d = math::abs(delta);
+    let (lo, hi) = (math::rad(10.0), math::rad(60.0));
+    if d <= lo {
+        0.8
+    } else if d >= hi {
+        0.4
+    } else {
+        math::lerp(0.8, 0.4, (d - lo) / (hi - lo))
+    }
+}
+
+/// The deep-stall drag coefficient at 90°: Cd90 = 1.98 − 0.0426·δ² + 0.21·δ (δ in rad).
+#[inline]
+pub fn kn_cd90(delta: Real) -> Real {
+    1.98 - 0.0426 * delta * delta + 0.21 * delta
+}
+
+/// Khan & Nahon's normal-force coefficient of a finite plate at effective angle `alpha_e`:
+/// Cn = Cd90·sin αe·(1/(0.56 + 0.44·|sin αe|) − 0.41·(1 − e^(−17/AR))).
+pub fn kn_stall_normal(cd90: Real, alpha_e: Real, aspect_ratio: Real) -> Real {
+    let s = math::sin(alpha_e);
+    let finite = 0.41 * (1.0 - math::exp(-17.0 / aspect_ratio));
+    cd90 * s * (1.0 / (0.56 + 0.44 * math::abs(s)) - finite)
+}
+
+/// Quarter-chord moment from the normal force: Cm = −Cn·(0.25 − 0.175·(1 − 2|αe|/π)).
+///
+/// |αe| is limited to 90°: in reverse flow the centre of pressure is held at mid-chord.
+#[inline]
+fn kn_moment(cn: Real, alpha_e: Real) -> Real {
+    let ae = math::clamp(math::abs(alpha_e), 0.0, PI / 2.0);
+    -cn * (0.25 - 0.175 * (1.0 - 2.0 * ae / PI))
+}
+
+/// The derived constants of a Khan & Nahon surface at one deflection.
+struct KnSetup {
+    slope: Real,
+    alpha0: Real,
+    stall_high: Real,
+    stall_low: Real,
+    width_high: Real,
+    width_low: Real,
+    cd90: Real,
+}
+
+fn kn_setup(p: &AeroParams, delta: Real) -> KnSetup {
+    let delta = math::clamp(delta, -KN_MAX_DEFLECTION, KN_MAX_DEFLECTION);
+    let slope = kn_corrected_slope(p.lift_slope, p.aspect_ratio);
+    let e = math::clamp(p.flap_fraction, 0.0, KN_MAX_FLAP_FRACTION);
+    let d_cl = slope * kn_flap_effectiveness(e) * kn_viscous_factor(delta) * delta;
+    let alpha0 = p.zero_lift_aoa - d_cl / slope;
+    let f = math::clamp(1.0 - 0.5 * (e - 0.1) / 0.3, 0.0, 1.0);
+    let cl_max_high = slope * (p.stall_high - p.zero_lift_aoa) + f * d_cl;
+    let cl_max_low = slope * (p.stall_low - p.zero_lift_aoa) + f * d_cl;
+    let spread = KN_TRANSITION_SPREAD * delta / KN_MAX_DEFLECTION;
+    KnSetup {
+        slope,
+        alpha0,
+        stall_high: alpha0 + cl_max_high / slope,
+        stall_low: alpha0 + cl_max_low / slope,
+        width_high: KN_TRANSITION - spread,
+        width_low: KN_TRANSITION + spread,
+        cd90: kn_cd90(delta),
+    }
+}
+
+/// The attached-flow (low angle) coefficients, also used to extrapolate across the transition.
+fn kn_low(p: &AeroParams, k: &KnSetup, alpha: Real) -> Coefficients {
+    let cl = k.slope * (alpha - k.alpha0);
+    let alpha_i = cl / (PI * p.aspect_ratio);
+    let ae = alpha - k.alpha0 - alpha_i;
+    let (s, c) = (math::sin(ae), math::cos(ae));
+    let ct = p.skin_friction * c;
+    let cn = (cl + ct * s) / c;
+    Coefficients {
+        cl,
+        cd: cn * s + ct * c,
+        cm: kn_moment(cn, ae),
+    }
+}
+
+/// The stalled (normal-force) coefficients.
+fn kn_stalled(p: &AeroParams, k: &KnSetup, alpha: Real) -> Coefficients {
+    let half_pi = PI / 2.0;
+    let alpha_i = if alpha >= 0.0 {
+        let at_stall = k.slope * (k.stall_high - k.alpha0) / (PI * p.aspect_ratio);
+        let t = math::clamp((alpha - k.stall_high) / (half_pi - k.stall_high), 0.0, 1.0);
+        at_stall * (1.0 - t)
+    } else {
+        let at_stall = k.slope * (k.stall_low - k.alpha0) / (PI * p.aspect_ratio);
+        let t = math::clamp((alpha - k.stall_low) / (-half_pi - k.stall_low), 0.0, 1.0);
+        at_stall * (1.0 - t)
+    };
+    let ae = alpha - k.alpha0 - alpha_i;
+    let (s, c) = (math::sin(ae), math::cos(ae));
+    let cn = kn_stall_normal(k.cd90, ae, p.aspect_ratio);
+    let ct = 0.5 * p.skin_friction * c;
+    Coefficients {
+        cl: cn * c - ct * s,
+        cd: cn * s + ct * c,
+        cm: kn_moment(cn, ae),
+    }
+}
+
+fn blend(a: Coefficients, b: Coefficients, t: Real) -> Coefficients {
+    Coefficients {
+        cl: math::lerp(a.cl, b.cl, t),
+        cd: math::lerp(a.cd, b.cd, t),
+        cm: math::lerp(a.cm, b.cm, t),
+    }
+}
+
+/// REFERENCE §2.2.
+fn khan_nahon_coefficients(p: &AeroParams, alpha: Real, delta: Real) -> Coefficients {
+    let k = kn_setup(p, delta);
+    // Inclusive bounds: at exactly the stall angle the attached model holds, and the blend below
+    // starts from the same value, so there is no jump there.
+    if alpha >= k.stall_low && alpha <= k.stall_high {
+        return kn_low(p, &k, alpha);
+    }
+    if alpha > k.stall_high && alpha < k.stall_high + k.width_high {
+        let t = (alpha - k.stall_high) / k.width_high;
+        return blend(kn_low(p, &k, alpha), kn_stalled(p, &k, alpha), t);
+    }
+    if alpha < k.stall_low && alpha > k.stall_low - k.width_low {
+        let t = (k.stall_low - alpha) / k.width_low;
+        return blend(kn_low(p, &k, alpha), kn_stalled(p, &k, alpha), t);
+    }
+    let mut c = kn_stalled(p, &k, alpha);
+    c.cd = c.cd.max(0.0);
+    c
+}
+
+/// The orientation of a panel in the body frame: three orthonormal unit vectors.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SurfaceFrame {
+    /// Chord line, toward the leading edge (body frame, unit).
+    pub forward: Vec3,
+    /// Normal, on the lift side (body frame, unit).
+    pub normal: Vec3,
+    /// Span axis `forward × normal` (body frame, unit): positive torque about it raises the leading
+    /// edge.
+    pub span: Vec3,
+}
+
+impl SurfaceFrame {
+    /// The frame of an unrotated panel: forward −Z, normal +Y, span +X.
+    pub fn identity() -> Self {
+        Self::from_forward_normal(-Vec3::z(), Vec3::y())
+    }
+
+    /// A frame from a forward and a normal direction (assumed orthonormal).
+    pub fn from_forward_normal(forward: Vec3, normal: Vec3) -> Self {
+        Self {
+            forward,
+            normal,
+            span: forward.cross(&normal),
+        }
+    }
+}
+
+/// What one panel produces at one instant.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct SurfaceForce {
+    /// Aerodynamic force, N, in the frame the airflow was given in.
+    pub force: Vec3,
+    /// Pure couple from the pitching moment, N·m, in the same frame (zero for the spec model).
+    pub torque: Vec3,
+    /// Angle of attack, rad, in (−π, π].
+    pub alpha: Real,
+    /// The coefficients at that angle.
+    pub coefficients: Coefficients,
+    /// Dynamic pressure q, Pa.
+    pub dynamic_pressure: Real,
+}
+
+/// The force and moment of one panel.
+///
+/// - `airflow`: the panel's velocity relative to the air mass, m/s, in the same frame as `frame`;
+/// - `delta`: control deflection, rad (clamped to ±45°);
+/// - `density`: air density ρ, kg/m³.
+///
+/// Below [`MIN_SURFACE_AIRSPEED`] the result is all zeros.
+///
+/// ```
+/// use pfc_core::aero::{AeroParams, LiftModel, SurfaceFrame, surface_force};
+/// use pfc_core::math::{Vec3, rad};
+/// // REFERENCE's default panel flying forward at 50 m/s and 5° angle of attack.
+/// let p = AeroParams::reference(LiftModel::Spec);
+/// let a = rad(5.0);
+/// let v = Vec3::new(0.0, -a.sin(), -a.cos()) * 50.0;
+/// let f = surface_force(&p, &SurfaceFrame::identity(), v, 0.0, 1.225);
+/// let lift = 5.5 * a * 0.5 * 1.225 * 50.0 * 50.0 * 36.0;
+/// assert!((f.coefficients.cl - 5.5 * a).abs() < 1e-5);
+/// assert!(f.force.y > 0.99 * lift * a.cos());
+/// ```
+pub fn surface_force(
+    p: &AeroParams,
+    frame: &SurfaceFrame,
+    airflow: Vec3,
+    delta: Real,
+    density: Real,
+) -> SurfaceForce {
+    let speed_sq = airflow.norm_squared();
+    if speed_sq.is_nan() || speed_sq < MIN_SURFACE_AIRSPEED * MIN_SURFACE_AIRSPEED {
+        return SurfaceForce::default();
+    }
+    let speed = math::sqrt(speed_sq);
+    let v_hat = airflow / speed;
+    let vn = v_hat.dot(&frame.normal);
+    let vf = v_hat.dot(&frame.forward);
+    let alpha = math::atan2(-vn, vf);
+    let coefficients = coefficients(p, alpha, delta);
+    let q = 0.5 * density * speed_sq;
+    let qs = q * p.area;
+
+    // Lift lies in the plane of v̂ and n, perpendicular to v̂. Its sign follows the chord: in reverse
+    // flow (v·f < 0) positive Cl points away from n, which keeps Cl(α) one smooth curve over ±180°.
+    let n_perp = frame.normal - v_hat * vn;
+    let len = n_perp.norm();
+    let lift_dir = if len > LIFT_DIRECTION_EPS {
+        n_perp * (math::signum(vf) / len)
+    } else {
+        Vec3::zeros()
+    };
+    let force = (lift_dir * coefficients.cl - v_hat * coefficients.cd) * qs;
+    let torque = frame.span * (coefficients.cm * qs * p.chord);
+    SurfaceForce {
+        force,
+        torque,
+        alpha,
+        coefficients,
+        dynamic_pressure: q,
+    }
+}

@@ -1,0 +1,702 @@
+//! The aircraft definition: every tunable, its default, and validation.
+//!
+//! [`AircraftDef`] is the plain data a user writes (in Rust, or in TOML with the `toml` feature).
+//! [`AircraftDef::validate`] checks every field and compiles it into an [`Aircraft`]: mirrored panels
+//! expanded, degrees turned into radians, frames and areas precomputed. Only an [`Aircraft`] can be
+//! flown, so a definition that cannot fly never reaches the tick.
+//!
+//! Validation errors name the field by its path and say what is wrong, e.g.
+//! `surfaces[3].chord: must be > 0, got -1.0`.
+//!
+//! # Frames
+//!
+//! World: right-handed, +Y up, gravity along −Y. Body: +X right, +Y up, −Z forward (the nose), as
+//! Bevy's `Transform::forward()`. A surface with no rotation has its chord forward (−Z), its normal up
+//! (+Y) and its span along +X. `rotation_deg = [x, y, z]` turns it: first by `z` about the chord axis
+//! (+Z: the right tip up, i.e. dihedral), then by `x` about the span axis (+X: the leading edge up,
+//! i.e. incidence), then by `y` about the vertical axis. A vertical fin with its normal to the right
+//! is `[0, 0, -90]`.
+//!
+//! Porting from the original add-on (Enfusion: X right, Y up, +Z forward): a prefab position
+//! `(x, y, z)` becomes `(x, y, -z)` here.
+
+use alloc::format;
+use alloc::string::String;
+#[cfg(feature = "toml")]
+use alloc::string::ToString;
+use alloc::vec::Vec;
+use core::fmt;
+
+use crate::aero::{AeroParams, LiftModel, SurfaceFrame};
+use crate::atmosphere::Atmosphere;
+use crate::controls::{ControlAxis, FlapController, InputShaper};
+use crate::engine::{EngineDef, MAX_ENGINES};
+use crate::math::{self, Quat, Real, Vec3};
+use crate::wind::WindParams;
+
+/// Most panels (after mirroring) one aircraft may have.
+pub const MAX_PANELS: usize = 256;
+/// Largest stall angle magnitude a definition may give, deg.
+pub const MAX_STALL_ANGLE_DEG: Real = 89.0;
+/// Largest `max_control_deflection_deg`, deg (the per-surface clamp).
+pub const MAX_CONTROL_DEFLECTION_DEG: Real = 45.0;
+
+/// Which airflow each surface sees.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(rename_all = "snake_case"))]
+pub enum AirflowMode {
+    /// Every surface sees the aircraft's airflow at the centre of mass (the original add-on).
+    #[default]
+    CentreOfMass,
+    /// Each surface adds its own motion ω × r: physical roll, pitch and yaw damping.
+    PerSurface,
+}
+
+/// One aero panel, or a mirrored pair of panels.
+#[derive(Clone, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(default, deny_unknown_fields))]
+pub struct SurfaceDef {
+    /// A name for debugging and for `pfc polar --surface`.
+    pub name: String,
+    /// Panel centre in the body frame, m.
+    pub position: [Real; 3],
+    /// Panel orientation relative to the body, deg (see the module docs for the order).
+    pub rotation_deg: [Real; 3],
+    /// Also create the twin reflected through the body's plane of symmetry (x → −x).
+    pub mirror: bool,
+    /// What drives the deflection.
+    pub control_axis: ControlAxis,
+    /// Lift model.
+    pub lift_model: LiftModel,
+    /// Chord c, m.
+    pub chord: Real,
+    /// Span b of this panel, m.
+    pub span: Real,
+    /// Lift-curve slope a, per rad.
+    pub lift_slope: Real,
+    /// Zero-lift drag coefficient Cf.
+    pub skin_friction: Real,
+    /// Zero-lift angle of attack α0, deg.
+    pub zero_lift_aoa_deg: Real,
+    /// Positive stall angle αs+, deg.
+    pub stall_angle_high_deg: Real,
+    /// Negative stall angle αs−, deg.
+    pub stall_angle_low_deg: Real,
+    /// Fraction E of the chord that moves (0..1).
+    pub flap_fraction: Real,
+    /// Span efficiency e (Oswald), 0 < e ≤ 1.
+    pub efficiency: Real,
+    /// Aspect ratio; 0 means span/chord. Set it to the whole wing's b²/S for a split wing.
+    pub aspect_ratio_override: Real,
+    /// Spec model: post-stall drag factor k on sin²α.
+    pub post_stall_drag: Real,
+}
+
+impl Default for SurfaceDef {
+    fn default() -> Self {
+        Self {
+            name: String::from("surface"),
+            position: [0.0; 3],
+            rotation_deg: [0.0; 3],
+            mirror: true,
+            control_axis: ControlAxis::None,
+            lift_model: LiftModel::Spec,
+            chord: 4.5,
+            span: 8.0,
+            lift_slope: 5.5,
+            skin_friction: 0.02,
+            zero_lift_aoa_deg: 0.0,
+            stall_angle_high_deg: 15.0,
+            stall_angle_low_deg: -15.0,
+            flap_fraction: 0.0,
+            efficiency: 0.85,
+            aspect_ratio_override: 0.0,
+            post_stall_drag: 0.5,
+        }
+    }
+}
+
+/// The shape of a collision primitive a physics integration should attach (the core ignores them).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(rename_all = "snake_case"))]
+pub enum ColliderKind {
+    /// A box with `half_extents`.
+    #[default]
+    Cuboid,
+    /// A sphere of `radius`.
+    Ball,
+    /// A capsule along the body's Z axis: `half_height` and `radius`.
+    Capsule,
+}
+
+/// A massless collision primitive fixed to the body: wheels, fuselage, wingtips.
+#[derive(Clone, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(default, deny_unknown_fields))]
+pub struct ColliderDef {
+    /// A name for debugging.
+    pub name: String,
+    /// Shape.
+    pub kind: ColliderKind,
+    /// Centre in the body frame, m.
+    pub position: [Real; 3],
+    /// Cuboid half extents, m.
+    pub half_extents: [Real; 3],
+    /// Ball or capsule radius, m.
+    pub radius: Real,
+    /// Capsule half height (along Z, without the caps), m.
+    pub half_height: Real,
+    /// Coulomb friction coefficient.
+    pub friction: Real,
+    /// Restitution (0 = no bounce).
+    pub restitution: Real,
+}
+
+impl Default for ColliderDef {
+    fn default() -> Self {
+        Self {
+            name: String::from("collider"),
+            kind: ColliderKind::Cuboid,
+            position: [0.0; 3],
+            half_extents: [0.5; 3],
+            radius: 0.5,
+            half_height: 0.5,
+            friction: 0.5,
+            restitution: 0.0,
+        }
+    }
+}
+
+/// Everything that describes one aircraft type. `Default` gives REFERENCE's defaults and no
+/// surfaces.
+#[derive(Clone, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(default, deny_unknown_fields))]
+pub struct AircraftDef {
+    /// Display name.
+    pub name: String,
+    /// Mass, kg.
+    pub mass: Real,
+    /// Principal moments of inertia about the body X (pitch), Y (yaw) and Z (roll) axes through the
+    /// centre of mass, kg·m².
+    pub inertia: [Real; 3],
+    /// Centre of mass in the body frame, m.
+    pub center_of_mass: [Real; 3],
+    /// Which airflow each surface sees.
+    pub airflow: AirflowMode,
+    /// Deflection at full stick, deg.
+    pub max_control_deflection_deg: Real,
+    /// Fuselage drag area CdA, m².
+    pub fuselage_drag_area: Real,
+    /// Speed-scaled angular damping rate, 1/s.
+    pub angular_damping: Real,
+    /// Time constant of the AGL signal's smoothing, s.
+    pub alt_agl_smoothing_tau: Real,
+    /// Air density.
+    pub atmosphere: Atmosphere,
+    /// Engines.
+    pub engine: EngineDef,
+    /// Wind response.
+    pub wind: WindParams,
+    /// Optional flap ramp.
+    pub flaps: FlapController,
+    /// Optional slew-limiting of the inputs.
+    pub input_shaper: InputShaper,
+    /// Aero panels.
+    pub surfaces: Vec<SurfaceDef>,
+    /// Collision primitives for physics integrations.
+    pub colliders: Vec<ColliderDef>,
+}
+
+impl Default for AircraftDef {
+    fn default() -> Self {
+        Self {
+            name: String::from("aircraft"),
+            mass: 1000.0,
+            inertia: [1825.0, 2667.0, 1285.0],
+            center_of_mass: [0.0; 3],
+            airflow: AirflowMode::CentreOfMass,
+            max_control_deflection_deg: 25.0,
+            fuselage_drag_area: 0.6,
+            angular_damping: 2.0,
+            alt_agl_smoothing_tau: 0.5,
+            atmosphere: Atmosphere::default(),
+            engine: EngineDef::default(),
+            wind: WindParams::default(),
+            flaps: FlapController::default(),
+            input_shaper: InputShaper::default(),
+            surfaces: Vec::new(),
+            colliders: Vec::new(),
+        }
+    }
+}
+
+/// A definition that cannot fly: the field's path and the reason.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct DefinitionError {
+    /// Path of the offending field, e.g. `surfaces[3].chord`.
+    pub path: String,
+    /// What is wrong, e.g. `must be > 0, got -1.0`.
+    pub reason: String,
+}
+
+impl DefinitionError {
+    /// An error at `path` with `reason`.
+    pub fn new(path: impl Into<String>, reason: impl Into<String>) -> Self {
+        Self {
+            path: path.into(),
+            reason: reason.into(),
+        }
+    }
+}
+
+impl fmt::Display for DefinitionError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "{}: {}", self.path, self.reason)
+    }
+}
+
+impl core::error::Error for DefinitionError {}
+
+/// The checks, each producing a [`DefinitionError`] at a path.
+struct Check<'a> {
+    prefix: &'a str,
+}
+
+type Checked = Result<(), DefinitionError>;
+
+impl Check<'_> {
+    fn err(&self, field: &str, reason: String) -> DefinitionError {
+        DefinitionError::new(format!("{}{}", self.prefix, field), reason)
+    }
+    fn finite(&self, field: &str, v: Real) -> Checked {
+        if v.is_finite() {
+            Ok(())
+        } else {
+            Err(self.err(field, format!("must be finite, got {v:?}")))
+        }
+    }
+    fn finite3(&self, field: &str, v: &[Real; 3]) -> Checked {
+        for (i, x) in v.iter().enumerate() {
+            self.finite(&format!("{field}[{i}]"), *x)?;
+        }
+        Ok(())
+    }
+    fn positive(&self, field: &str, v: Real) -> Checked {
+        self.finite(field, v)?;
+        if v > 0.0 {
+            Ok(())
+        } else {
+            Err(self.err(field, format!("must be > 0, got {v:?}")))
+        }
+    }
+    fn non_negative(&self, field: &str, v: Real) -> Checked {
+        self.finite(field, v)?;
+        if v >= 0.0 {
+            Ok(())
+        } else {
+            Err(self.err(field, format!("must be >= 0, got {v:?}")))
+        }
+    }
+    fn within(&self, field: &str, v: Real, lo: Real, hi: Real) -> Checked {
+        self.finite(field, v)?;
+        if (lo..=hi).contains(&v) {
+            Ok(())
+        } else {
+            Err(self.err(field, format!("must be in [{lo:?}, {hi:?}], got {v:?}")))
+        }
+    }
+}
+
+impl SurfaceDef {
+    fn check(&self, c: &Check<'_>) -> Checked {
+        c.finite3("position", &self.position)?;
+        c.finite3("rotation_deg", &self.rotation_deg)?;
+        c.positive("chord", self.chord)?;
+        c.positive("span", self.span)?;
+        c.positive("lift_slope", self.lift_slope)?;
+        c.non_negative("skin_friction", self.skin_friction)?;
+        c.within(
+            "zero_lift_aoa_deg",
+            self.zero_lift_aoa_deg,
+            -MAX_STALL_ANGLE_DEG,
+            MAX_STALL_ANGLE_DEG,
+        )?;
+        c.within(
+            "stall_angle_high_deg",
+            self.stall_angle_high_deg,
+            -MAX_STALL_ANGLE_DEG,
+            MAX_STALL_ANGLE_DEG,
+        )?;
+        c.within(
+            "stall_angle_low_deg",
+            self.stall_angle_low_deg,
+            -MAX_STALL_ANGLE_DEG,
+            MAX_STALL_ANGLE_DEG,
+        )?;
+        if self.stall_angle_high_deg <= self.zero_lift_aoa_deg {
+            return Err(c.err(
+                "stall_angle_high_deg",
+                format!(
+                    "must be above zero_lift_aoa_deg ({:?}), got {:?}",
+                    self.zero_lift_aoa_deg, self.stall_angle_high_deg
+                ),
+            ));
+        }
+        if self.stall_angle_low_deg >= self.zero_lift_aoa_deg {
+            return Err(c.err(
+                "stall_angle_low_deg",
+                format!(
+                    "must be below zero_lift_aoa_deg ({:?}), got {:?}",
+                    self.zero_lift_aoa_deg, self.stall_angle_low_deg
+                ),
+            ));
+        }
+        c.within("flap_fraction", self.flap_fraction, 0.0, 1.0)?;
+        c.finite("efficiency", self.efficiency)?;
+        if !(self.efficiency > 0.0 && self.efficiency <= 1.0) {
+            return Err(c.err(
+                "efficiency",
+                format!(
+                    "must be in (0, 1], got {:?}: the induced drag Cl²/(π·AR·e) divides by it",
+                    self.efficiency
+                ),
+            ));
+        }
+        c.non_negative("aspect_ratio_override", self.aspect_ratio_override)?;
+        c.non_negative("post_stall_drag", self.post_stall_drag)?;
+        Ok(())
+    }
+
+    /// The aspect ratio in use: the override, or span/chord.
+    pub fn aspect_ratio(&self) -> Real {
+        if self.aspect_ratio_override > 0.0 {
+            self.aspect_ratio_override
+        } else {
+            self.span / self.chord
+        }
+    }
+
+    /// The panel's aerodynamic constants in SI units.
+    pub fn aero_params(&self) -> AeroParams {
+        AeroParams {
+            model: self.lift_model,
+            chord: self.chord,
+            area: self.chord * self.span,
+            aspect_ratio: self.aspect_ratio(),
+            lift_slope: self.lift_slope,
+            skin_friction: self.skin_friction,
+            zero_lift_aoa: math::rad(self.zero_lift_aoa_deg),
+            stall_high: math::rad(self.stall_angle_high_deg),
+            stall_low: math::rad(self.stall_angle_low_deg),
+            flap_fraction: self.flap_fraction,
+            efficiency: self.efficiency,
+            post_stall_drag: self.post_stall_drag,
+        }
+    }
+
+    /// The panel's orientation relative to the body: Ry(y)·Rx(x)·Rz(z).
+    pub fn rotation(&self) -> Quat {
+        let [x, y, z] = self.rotation_deg.map(math::rad);
+        Quat::from_axis_angle(&Vec3::y_axis(), y)
+            * Quat::from_axis_angle(&Vec3::x_axis(), x)
+            * Quat::from_axis_angle(&Vec3::z_axis(), z)
+    }
+}
+
+impl ColliderDef {
+    fn check(&self, c: &Check<'_>) -> Checked {
+        c.finite3("position", &self.position)?;
+        match self.kind {
+            ColliderKind::Cuboid => {
+                for (i, h) in self.half_extents.iter().enumerate() {
+                    c.positive(&format!("half_extents[{i}]"), *h)?;
+                }
+            }
+            ColliderKind::Ball => c.positive("radius", self.radius)?,
+            ColliderKind::Capsule => {
+                c.positive("radius", self.radius)?;
+                c.positive("half_height", self.half_height)?;
+            }
+        }
+        c.non_negative("friction", self.friction)?;
+        c.within("restitution", self.restitution, 0.0, 1.0)
+    }
+}
+
+/// One panel ready to fly: a surface, or the mirrored twin of one.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Panel {
+    /// Index of the [`SurfaceDef`] it comes from.
+    pub surface: usize,
+    /// True for the reflected twin.
+    pub mirrored: bool,
+    /// Panel centre in the body frame, m.
+    pub position: Vec3,
+    /// Panel centre relative to the centre of mass, body frame, m.
+    pub arm: Vec3,
+    /// Orientation in the body frame.
+    pub frame: SurfaceFrame,
+    /// Aerodynamic constants.
+    pub aero: AeroParams,
+    /// What drives the deflection.
+    pub axis: ControlAxis,
+    /// Half the chord along the forward direction, body frame, m (for the debug extent).
+    pub half_chord: Vec3,
+    /// Half the span along the span direction, body frame, m (for the debug extent).
+    pub half_span: Vec3,
+}
+
+/// A validated aircraft: the definition plus everything precomputed for the tick.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Aircraft {
+    def: AircraftDef,
+    panels: Vec<Panel>,
+    engine_mounts: Vec<Vec3>,
+    center_of_mass: Vec3,
+    max_deflection: Real,
+}
+
+impl Aircraft {
+    /// The definition it was built from.
+    pub fn def(&self) -> &AircraftDef {
+        &self.def
+    }
+    /// The panels, mirrored twins included, in definition order (each twin right after its panel).
+    pub fn panels(&self) -> &[Panel] {
+        &self.panels
+    }
+    /// Each engine's mount in the body frame, m (the centre of mass where none is given).
+    pub fn engine_mounts(&self) -> &[Vec3] {
+        &self.engine_mounts
+    }
+    /// Centre of mass in the body frame, m.
+    pub fn center_of_mass(&self) -> Vec3 {
+        self.center_of_mass
+    }
+    /// Deflection at full stick, rad.
+    pub fn max_deflection(&self) -> Real {
+        self.max_deflection
+    }
+    /// Number of engines.
+    pub fn engine_count(&self) -> usize {
+        self.def.engine.num_engines
+    }
+    /// Area of the panels whose normal is within 45° of the body's up axis (wings and tailplane),
+    /// m².
+    pub fn horizontal_area(&self) -> Real {
+        self.panels
+            .iter()
+            .filter(|p| p.frame.normal.y > core::f32::consts::FRAC_1_SQRT_2)
+            .map(|p| p.aero.area)
+            .sum()
+    }
+}
+
+/// Reflect a rotation through the body's x = 0 plane: q = (w, x, y, z) → (w, x, −y, −z).
+fn mirror_rotation(q: &Quat) -> Quat {
+    let c = q.quaternion();
+    Quat::new_unchecked(nalgebra::Quaternion::new(c.w, c.i, -c.j, -c.k))
+}
+
+impl AircraftDef {
+    /// Check every field and build the flyable [`Aircraft`].
+    ///
+    /// ```
+    /// use pfc_core::aircraft::{AircraftDef, SurfaceDef};
+    /// let mut def = AircraftDef::default();
+    /// def.surfaces.push(SurfaceDef { chord: -1.0, ..Default::default() });
+    /// let err = def.validate().unwrap_err();
+    /// assert_eq!(err.to_string(), "surfaces[0].chord: must be > 0, got -1.0");
+    /// ```
+    pub fn validate(&self) -> Result<Aircraft, DefinitionError> {
+        let c = Check { prefix: "" };
+        c.positive("mass", self.mass)?;
+        for (i, v) in self.inertia.iter().enumerate() {
+            c.positive(&format!("inertia[{i}]"), *v)?;
+        }
+        let [a, b, d] = self.inertia;
+        if a + b < d || a + d < b || b + d < a {
+            return Err(c.err(
+                "inertia",
+                format!(
+                    "violates the triangle inequality (each moment must be at most the sum of the \
+                     other two), got {:?}",
+                    self.inertia
+                ),
+            ));
+        }
+        c.finite3("center_of_mass", &self.center_of_mass)?;
+        c.within(
+            "max_control_deflection_deg",
+            self.max_control_deflection_deg,
+            0.0,
+            MAX_CONTROL_DEFLECTION_DEG,
+        )?;
+        c.non_negative("fuselage_drag_area", self.fuselage_drag_area)?;
+        c.non_negative("angular_damping", self.angular_damping)?;
+        c.positive("alt_agl_smoothing_tau", self.alt_agl_smoothing_tau)?;
+
+        c.positive(
+            "atmosphere.air_density_sea_level",
+            self.atmosphere.air_density_sea_level,
+        )?;
+        c.non_negative(
+            "atmosphere.density_falloff",
+            self.atmosphere.density_falloff,
+        )?;
+
+        let e = &self.engine;
+        if e.num_engines > MAX_ENGINES {
+            return Err(c.err(
+                "engine.num_engines",
+                format!("must be at most {MAX_ENGINES}, got {}", e.num_engines),
+            ));
+        }
+        c.non_negative("engine.max_thrust_per_engine", e.max_thrust_per_engine)?;
+        c.non_negative("engine.idle_rpm", e.idle_rpm)?;
+        c.positive("engine.max_rpm", e.max_rpm)?;
+        if e.idle_rpm >= e.max_rpm {
+            return Err(c.err(
+                "engine.idle_rpm",
+                format!(
+                    "must be below engine.max_rpm ({:?}), got {:?}",
+                    e.max_rpm, e.idle_rpm
+                ),
+            ));
+        }
+        c.positive("engine.rpm_rate", e.rpm_rate)?;
+        c.within(
+            "engine.min_health_thrust_fraction",
+            e.min_health_thrust_fraction,
+            0.0,
+            1.0,
+        )?;
+        if !e.mounts.is_empty() && e.mounts.len() != e.num_engines {
+            return Err(c.err(
+                "engine.mounts",
+                format!(
+                    "must be empty or give one mount per engine ({}), got {}",
+                    e.num_engines,
+                    e.mounts.len()
+                ),
+            ));
+        }
+        for (i, m) in e.mounts.iter().enumerate() {
+            c.finite3(&format!("engine.mounts[{i}]"), m)?;
+        }
+
+        let w = &self.wind;
+        c.non_negative("wind.wind_scale", w.wind_scale)?;
+        c.within(
+            "wind.wind_surface_fraction",
+            w.wind_surface_fraction,
+            0.0,
+            1.0,
+        )?;
+        c.positive("wind.wind_gradient_height", w.wind_gradient_height)?;
+        c.non_negative("wind.gust_intensity", w.gust_intensity)?;
+        c.within("wind.gust_vertical_scale", w.gust_vertical_scale, 0.0, 2.0)?;
+
+        c.within(
+            "flaps.flap_deflection_deg",
+            self.flaps.flap_deflection_deg,
+            -MAX_CONTROL_DEFLECTION_DEG,
+            MAX_CONTROL_DEFLECTION_DEG,
+        )?;
+        c.positive(
+            "flaps.flap_deploy_duration",
+            self.flaps.flap_deploy_duration,
+        )?;
+
+        let s = &self.input_shaper;
+        c.positive("input_shaper.throttle_rate", s.throttle_rate)?;
+        c.positive("input_shaper.roll_rate", s.roll_rate)?;
+        c.positive("input_shaper.pitch_rate", s.pitch_rate)?;
+        c.positive("input_shaper.yaw_rate", s.yaw_rate)?;
+        c.within("input_shaper.pitch_scale", s.pitch_scale, 0.0, 1.0)?;
+
+        let com = Vec3::from(self.center_of_mass);
+        let mut panels = Vec::new();
+        for (i, sd) in self.surfaces.iter().enumerate() {
+            let prefix = format!("surfaces[{i}].");
+            sd.check(&Check { prefix: &prefix })?;
+            let rotation = sd.rotation();
+            let aero = sd.aero_params();
+            let twins: &[bool] = if sd.mirror { &[false, true] } else { &[false] };
+            for &mirrored in twins {
+                let (q, pos) = if mirrored {
+                    let p = sd.position;
+                    (mirror_rotation(&rotation), Vec3::new(-p[0], p[1], p[2]))
+                } else {
+                    (rotation, Vec3::from(sd.position))
+                };
+                let frame = SurfaceFrame::from_forward_normal(q * -Vec3::z(), q * Vec3::y());
+                panels.push(Panel {
+                    surface: i,
+                    mirrored,
+                    position: pos,
+                    arm: pos - com,
+                    frame,
+                    aero,
+                    axis: sd.control_axis,
+                    half_chord: frame.forward * (0.5 * sd.chord),
+                    half_span: frame.span * (0.5 * sd.span),
+                });
+            }
+        }
+        if panels.len() > MAX_PANELS {
+            return Err(c.err(
+                "surfaces",
+                format!(
+                    "must expand to at most {MAX_PANELS} panels, got {}",
+                    panels.len()
+                ),
+            ));
+        }
+        for (i, cd) in self.colliders.iter().enumerate() {
+            let prefix = format!("colliders[{i}].");
+            cd.check(&Check { prefix: &prefix })?;
+        }
+        let engine_mounts = if e.mounts.is_empty() {
+            alloc::vec![com; e.num_engines]
+        } else {
+            e.mounts.iter().map(|m| Vec3::from(*m)).collect()
+        };
+        Ok(Aircraft {
+            def: self.clone(),
+            panels,
+            engine_mounts,
+            center_of_mass: com,
+            max_deflection: math::rad(self.max_control_deflection_deg),
+        })
+    }
+
+    /// Parse a TOML definition. Omitted fields take their defaults; an unknown field is an error that
+    /// names it. The result is not yet validated: call [`AircraftDef::validate`].
+    #[cfg(feature = "toml")]
+    pub fn from_toml_str(text: &str) -> Result<Self, DefinitionError> {
+        toml::from_str(text).map_err(|e| {
+            let reason = e.message().to_string();
+            let path = toml_error_path(text, &e).unwrap_or_else(|| String::from("<toml>"));
+            DefinitionError::new(path, reason)
+        })
+    }
+
+    /// This definition as TOML.
+    #[cfg(feature = "toml")]
+    pub fn to_toml_string(&self) -> String {
+        toml::to_string(self).unwrap_or_default()
+    }
+}
+
+/// The `line N` location of a TOML error, for the error path.
+#[cfg(feature = "toml")]
+fn toml_error_path(text: &str, e: &toml::de::Error) -> Option<String> {
+    let span = e.span()?;
+    let line = text[..span.start.min(text.len())].matches('\n').count() + 1;
+    Some(format!("line {line}"))
+}

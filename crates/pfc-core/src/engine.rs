@@ -1,0 +1,177 @@
+//! Engines: RPM spool and thrust.
+//!
+//! # The model (REFERENCE §4)
+//!
+//! The engine is always on. Each engine's RPM starts at 0 and moves linearly toward the governed RPM
+//!
+//! ```text
+//! target = idle_rpm + throttle · (max_rpm − idle_rpm)
+//! ```
+//!
+//! at `rpm_rate · max_rpm` RPM per second. Its thrust is
+//!
+//! ```text
+//! thrust_fraction = clamp((rpm − idle_rpm) / (max_rpm − idle_rpm), 0, 1)   (≤ 0.001 counts as 0)
+//! health_mul      = lerp(min_health_thrust_fraction, 1, hull_health)
+//! thrust          = thrust_fraction · max_thrust_per_engine · health_mul      [N]
+//! ```
+//!
+//! along the body's forward axis (−Z), at the centre of mass or, where the definition gives one, at
+//! the engine's mount. With mounts off the centre line, a twin that loses an engine yaws.
+//!
+//! A destroyed aircraft makes no thrust and every RPM snaps to 0. A failed engine (one engine out)
+//! spools down toward 0 at the same rate and makes no thrust.
+//!
+//! Worked numbers with the defaults (max 2700, idle 800, rate 0.5): from rest at full throttle the
+//! RPM grows by 1350 per second, passes idle at 0.593 s and reaches 2700 at 2.0 s.
+
+use crate::math::{self, Real};
+
+/// A thrust fraction at or below this is no thrust (REFERENCE §4).
+pub const MIN_THRUST_FRACTION: Real = 0.001;
+/// Most engines one aircraft may have (the failure mask is a `u32`).
+pub const MAX_ENGINES: usize = 32;
+
+/// The engine tunables, shared by all engines of an aircraft.
+#[derive(Clone, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(default, deny_unknown_fields))]
+pub struct EngineDef {
+    /// Number of engines (0 for a glider).
+    pub num_engines: usize,
+    /// Static thrust of one engine at full RPM and full health, N.
+    pub max_thrust_per_engine: Real,
+    /// Idle RPM, rev/min.
+    pub idle_rpm: Real,
+    /// Full-throttle RPM, rev/min.
+    pub max_rpm: Real,
+    /// RPM slew rate, as a fraction of `max_rpm` per second, 1/s.
+    pub rpm_rate: Real,
+    /// Thrust multiplier at zero hull health (fraction of full).
+    pub min_health_thrust_fraction: Real,
+    /// Optional mount of each engine in the body frame, m. Empty: all at the centre of mass.
+    pub mounts: alloc::vec::Vec<[Real; 3]>,
+}
+
+impl Default for EngineDef {
+    fn default() -> Self {
+        Self {
+            num_engines: 1,
+            max_thrust_per_engine: 2500.0,
+            idle_rpm: 800.0,
+            max_rpm: 2700.0,
+            rpm_rate: 0.5,
+            min_health_thrust_fraction: 0.25,
+            mounts: alloc::vec::Vec::new(),
+        }
+    }
+}
+
+impl EngineDef {
+    /// The governed RPM at `throttle` (clamped to [0, 1]), rev/min.
+    pub fn target_rpm(&self, throttle: Real) -> Real {
+        self.idle_rpm + math::clamp(throttle, 0.0, 1.0) * (self.max_rpm - self.idle_rpm)
+    }
+
+    /// The largest RPM change in one second, rev/min per s.
+    pub fn rpm_slew(&self) -> Real {
+        self.rpm_rate * self.max_rpm
+    }
+
+    /// The RPM one tick of `dt` seconds after `rpm`, moving toward `target`.
+    pub fn step_rpm(&self, rpm: Real, target: Real, dt: Real) -> Real {
+        crate::controls::approach(rpm, target, self.rpm_slew() * dt)
+    }
+
+    /// Thrust fraction 0..1 at `rpm`: 0 at idle, 1 at max, 0 when ≤ [`MIN_THRUST_FRACTION`].
+    pub fn thrust_fraction(&self, rpm: Real) -> Real {
+        let f = math::clamp(
+            (rpm - self.idle_rpm) / (self.max_rpm - self.idle_rpm),
+            0.0,
+            1.0,
+        );
+        if f > MIN_THRUST_FRACTION { f } else { 0.0 }
+    }
+
+    /// Thrust multiplier at `hull_health` (clamped to [0, 1]).
+    pub fn health_multiplier(&self, hull_health: Real) -> Real {
+        let h = if hull_health.is_nan() {
+            0.0
+        } else {
+            math::clamp(hull_health, 0.0, 1.0)
+        };
+        math::lerp(self.min_health_thrust_fraction, 1.0, h)
+    }
+
+    /// Thrust of one engine at `rpm` and `hull_health`, N.
+    pub fn thrust(&self, rpm: Real, hull_health: Real) -> Real {
+        self.thrust_fraction(rpm) * self.max_thrust_per_engine * self.health_multiplier(hull_health)
+    }
+}
+
+/// The state of one engine.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct EngineState {
+    /// Shaft speed, rev/min.
+    pub rpm: Real,
+    /// Propeller angle for animation, deg in [0, 360).
+    pub propeller_angle_deg: Real,
+}
+
+/// What the engines produce in one tick.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct EngineTick {
+    /// Total thrust of all engines, N.
+    pub thrust: Real,
+    /// Mean RPM over the engines, rev/min (0 without engines).
+    pub mean_rpm: Real,
+}
+
+/// What the engines are told in one tick.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct EngineCommand {
+    /// Throttle 0..1.
+    pub throttle: Real,
+    /// Hull health 0..1 (1 = undamaged).
+    pub hull_health: Real,
+    /// The aircraft is destroyed: no thrust, RPM snaps to 0.
+    pub destroyed: bool,
+    /// Bit `i` set: engine `i` has failed.
+    pub failed: u32,
+}
+
+/// Advance every engine by `dt` seconds and return each engine's thrust, N, through `thrust_out`,
+/// which must hold one slot per engine.
+pub fn step_engines(
+    def: &EngineDef,
+    engines: &mut [EngineState],
+    cmd: &EngineCommand,
+    dt: Real,
+    thrust_out: &mut [Real],
+) -> EngineTick {
+    let (hull_health, destroyed, failed) = (cmd.hull_health, cmd.destroyed, cmd.failed);
+    let target = def.target_rpm(cmd.throttle);
+    let mut total = 0.0;
+    let mut rpm_sum = 0.0;
+    for (i, (e, t)) in engines.iter_mut().zip(thrust_out.iter_mut()).enumerate() {
+        let out = i < MAX_ENGINES && failed & (1u32 << i) != 0;
+        if destroyed {
+            e.rpm = 0.0;
+            *t = 0.0;
+        } else if out {
+            e.rpm = def.step_rpm(e.rpm, 0.0, dt);
+            *t = 0.0;
+        } else {
+            e.rpm = def.step_rpm(e.rpm, target, dt);
+            *t = def.thrust(e.rpm, hull_health);
+        }
+        e.propeller_angle_deg = math::wrap_360(e.propeller_angle_deg + e.rpm * 6.0 * dt);
+        total += *t;
+        rpm_sum += e.rpm;
+    }
+    let n = engines.len();
+    EngineTick {
+        thrust: total,
+        mean_rpm: if n > 0 { rpm_sum / n as Real } else { 0.0 },
+    }
+}

@@ -1,0 +1,124 @@
+//! Robustness guards: keep a NaN or a teleport spike out of the physics solver.
+//!
+//! A game-master teleport or a solver penetration spike can hand the rigid body a non-finite or
+//! enormous velocity in one frame. Left in the body, it overflows the solver on the next step. So,
+//! every tick, before anything else (REFERENCE §7):
+//!
+//! 1. A non-finite linear velocity, a speed above [`RESET_SPEED`] (|v|² > 10¹²), or a non-finite
+//!    angular velocity, position or orientation **resets** linear and angular velocity to zero, and
+//!    the tick does nothing else. (The original add-on checked only the linear velocity, so a NaN
+//!    angular velocity survived; pfc checks all four.)
+//! 2. A body speed above [`MAX_BODY_SPEED`] (600 m/s) is scaled down to it and written back.
+//! 3. An angular speed above [`MAX_ANGULAR_SPEED`] (40 rad/s) is scaled down to it and written back.
+//! 4. An airspeed above [`MAX_AIRSPEED`] (400 m/s) is scaled down to it, for the aerodynamics only.
+//!
+//! Normal flight passes through all four bit-identical. [`GuardReport`] says what tripped.
+
+use crate::math::{self, Quat, Real, Vec3};
+
+/// Speed beyond which a velocity is treated as broken rather than fast, m/s (10⁶ m/s).
+pub const RESET_SPEED: Real = 1.0e6;
+/// [`RESET_SPEED`] squared, m²/s²: the comparison the guard actually makes (10¹²).
+pub const RESET_SPEED_SQ: Real = RESET_SPEED * RESET_SPEED;
+/// Largest plausible body speed, m/s: anything faster is a teleport spike.
+pub const MAX_BODY_SPEED: Real = 600.0;
+/// Largest plausible angular speed, rad/s.
+pub const MAX_ANGULAR_SPEED: Real = 40.0;
+/// Largest airspeed the aerodynamics will see, m/s.
+pub const MAX_AIRSPEED: Real = 400.0;
+
+/// Why a tick was reset.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ResetReason {
+    /// The linear velocity had a NaN or infinite component.
+    NonFiniteVelocity,
+    /// The linear speed exceeded [`RESET_SPEED`].
+    AbsurdVelocity,
+    /// The angular velocity had a NaN or infinite component.
+    NonFiniteAngularVelocity,
+    /// The position had a NaN or infinite component.
+    NonFinitePosition,
+    /// The orientation had a NaN or infinite component.
+    NonFiniteOrientation,
+}
+
+/// What the guards did in one tick. `Default` is "nothing tripped".
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct GuardReport {
+    /// Rule 1 tripped: velocities were zeroed and the tick skipped.
+    pub reset: Option<ResetReason>,
+    /// Rule 2 tripped: the body speed was clamped to [`MAX_BODY_SPEED`].
+    pub linear_clamped: bool,
+    /// Rule 3 tripped: the angular speed was clamped to [`MAX_ANGULAR_SPEED`].
+    pub angular_clamped: bool,
+    /// Rule 4 tripped: the airspeed was clamped to [`MAX_AIRSPEED`].
+    pub airspeed_clamped: bool,
+}
+
+impl GuardReport {
+    /// True when the body's velocities must be written back (a reset or a clamp).
+    pub fn velocity_changed(&self) -> bool {
+        self.reset.is_some() || self.linear_clamped || self.angular_clamped
+    }
+
+    /// True when any guard tripped.
+    pub fn any(&self) -> bool {
+        self.velocity_changed() || self.airspeed_clamped
+    }
+}
+
+/// Scale `v` down to length `max` when it is longer. Returns the vector and whether it was clamped.
+#[inline]
+pub fn clamp_length(v: Vec3, max: Real) -> (Vec3, bool) {
+    let sq = v.norm_squared();
+    if sq > max * max {
+        (v * (max / math::sqrt(sq)), true)
+    } else {
+        (v, false)
+    }
+}
+
+/// Rules 1 to 3 on a body state.
+///
+/// Returns the guarded `(linear, angular)` velocities and the report. After a reset both are zero.
+pub fn guard_body(
+    position: &Vec3,
+    orientation: &Quat,
+    linear: Vec3,
+    angular: Vec3,
+) -> (Vec3, Vec3, GuardReport) {
+    let reason = if !math::is_finite_vec(&linear) {
+        Some(ResetReason::NonFiniteVelocity)
+    } else if linear.norm_squared() > RESET_SPEED_SQ {
+        Some(ResetReason::AbsurdVelocity)
+    } else if !math::is_finite_vec(&angular) {
+        Some(ResetReason::NonFiniteAngularVelocity)
+    } else if !math::is_finite_vec(position) {
+        Some(ResetReason::NonFinitePosition)
+    } else if !orientation.coords.iter().all(|c| c.is_finite()) {
+        Some(ResetReason::NonFiniteOrientation)
+    } else {
+        None
+    };
+    if reason.is_some() {
+        let report = GuardReport {
+            reset: reason,
+            ..Default::default()
+        };
+        return (Vec3::zeros(), Vec3::zeros(), report);
+    }
+    let (linear, linear_clamped) = clamp_length(linear, MAX_BODY_SPEED);
+    let (angular, angular_clamped) = clamp_length(angular, MAX_ANGULAR_SPEED);
+    let report = GuardReport {
+        linear_clamped,
+        angular_clamped,
+        ..Default::default()
+    };
+    (linear, angular, report)
+}
+
+/// Rule 4: the airspeed vector the aerodynamics may see.
+#[inline]
+pub fn guard_airspeed(airflow: Vec3) -> (Vec3, bool) {
+    clamp_length(airflow, MAX_AIRSPEED)
+}

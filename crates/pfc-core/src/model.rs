@@ -1,0 +1,526 @@
+//! The tick: one documented function that runs the whole flight model once.
+//!
+//! # Pipeline order
+//!
+//! [`step`] runs these stages, in this order, every tick:
+//!
+//! 1. **Guards** ([`crate::guards`]): a NaN or absurd state resets the velocities and ends the tick;
+//!    a teleport spike is clamped to 600 m/s and 40 rad/s.
+//! 2. **Controls** ([`crate::controls`]): inputs clamped, optionally slew-limited, flap ramp.
+//! 3. **Environment**: smoothed AGL, air density ([`crate::atmosphere`]).
+//! 4. **Wind** ([`crate::wind`]): the steady wind (read at 2 Hz) plus gusts; airspeed = ground
+//!    velocity − wind, clamped to 400 m/s for the aerodynamics.
+//! 5. **Surfaces** ([`crate::aero`]), when the airspeed exceeds [`MIN_AERO_AIRSPEED`]: each panel's
+//!    force as an impulse `F·dt` at its world position, plus the Khan & Nahon pitching moments.
+//! 6. **Fuselage drag** ([`crate::damping::fuselage_drag`]) at the centre of mass.
+//! 7. **Engines** ([`crate::engine`]): RPM, then thrust along the nose at each mount.
+//! 8. **Angular damping** ([`crate::damping`]): the multiplier for the angular velocity.
+//! 9. **Signals** ([`crate::signals`]): computed from this tick's state and sanitized.
+//!
+//! The caller then writes the guarded velocities back to its body when [`GuardReport`] says so,
+//! sets the damped angular velocity, applies the impulses and steps its physics. That is what
+//! `pfc-rapier` does; any other engine can do the same.
+//!
+//! # Frames and units
+//!
+//! World: +Y up, gravity −Y. Body: +X right, +Y up, −Z forward. Positions m, velocities m/s (the
+//! linear velocity is the centre of mass'), angular velocity rad/s in the world frame, impulses N·s.
+
+use alloc::vec::Vec;
+
+use crate::aero::{self, SurfaceForce};
+use crate::aircraft::{Aircraft, AirflowMode};
+use crate::controls::{self, ControlInputs};
+use crate::damping;
+use crate::engine::{self, EngineCommand, EngineState};
+use crate::guards::{self, GuardReport};
+use crate::math::{self, Quat, Real, Vec3};
+use crate::signals::Signals;
+use crate::wind::{WeatherSource, WindState};
+
+/// Below this airspeed no aerodynamic force is computed, m/s (REFERENCE §5).
+pub const MIN_AERO_AIRSPEED: Real = 1.0;
+/// Standard gravity used by the gLoad signal and by the worlds pfc builds, m/s².
+pub const GRAVITY: Real = 9.81;
+/// Smoothing factor of the gLoad signal per tick.
+pub const G_LOAD_SMOOTHING: Real = 0.1;
+/// m/s to km/h.
+pub const MS_TO_KMH: Real = 3.6;
+/// RPM to propeller degrees per second (360° per revolution / 60 s).
+pub const RPM_TO_DEG_PER_S: Real = 6.0;
+
+/// The rigid body as the physics engine sees it.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct BodyState {
+    /// World position of the body origin, m.
+    pub position: Vec3,
+    /// Orientation, body to world.
+    pub orientation: Quat,
+    /// Velocity of the centre of mass, world frame, m/s.
+    pub linear_velocity: Vec3,
+    /// Angular velocity, world frame, rad/s.
+    pub angular_velocity: Vec3,
+}
+
+impl Default for BodyState {
+    fn default() -> Self {
+        Self {
+            position: Vec3::zeros(),
+            orientation: Quat::identity(),
+            linear_velocity: Vec3::zeros(),
+            angular_velocity: Vec3::zeros(),
+        }
+    }
+}
+
+/// What the game or agent commands this tick.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Inputs {
+    /// Stick, pedals, throttle and flap lever.
+    pub controls: ControlInputs,
+    /// Hull health, 0 (wrecked) to 1 (undamaged): scales thrust.
+    pub hull_health: Real,
+    /// The aircraft is destroyed: no thrust, RPM snaps to 0.
+    pub destroyed: bool,
+    /// Bit `i` set: engine `i` has failed.
+    pub failed_engines: u32,
+}
+
+impl Default for Inputs {
+    fn default() -> Self {
+        Self {
+            controls: ControlInputs::default(),
+            hull_health: 1.0,
+            destroyed: false,
+            failed_engines: 0,
+        }
+    }
+}
+
+/// The surroundings the tick needs from the caller.
+pub struct Environment<'a> {
+    /// The steady-wind source.
+    pub weather: &'a mut dyn WeatherSource,
+    /// Height above the ground directly below the body origin, m (raw: the tick smooths it).
+    pub agl: Real,
+}
+
+/// One impulse to apply at a world point.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Impulse {
+    /// Impulse, N·s, world frame.
+    pub impulse: Vec3,
+    /// Where to apply it, world frame, m.
+    pub point: Vec3,
+}
+
+/// What one panel did this tick.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct SurfaceDebug {
+    /// Angle of attack, deg.
+    pub alpha_deg: Real,
+    /// Control deflection, deg.
+    pub deflection_deg: Real,
+    /// Lift coefficient.
+    pub cl: Real,
+    /// Drag coefficient.
+    pub cd: Real,
+    /// Pitching-moment coefficient.
+    pub cm: Real,
+    /// Airspeed at the panel, m/s.
+    pub airspeed: Real,
+    /// Aerodynamic force, N, world frame.
+    pub force: Vec3,
+    /// Panel centre, world frame, m.
+    pub point: Vec3,
+    /// The panel's extent, world frame, m: centre ± chord/2 ± span/2, in outline order.
+    pub corners: [Vec3; 4],
+}
+
+/// The per-aircraft state the model carries between ticks.
+#[derive(Clone, Debug, PartialEq)]
+pub struct State {
+    /// Simulation time, s.
+    pub time: Real,
+    /// Engines.
+    pub engines: Vec<EngineState>,
+    /// Inputs after shaping (what the surfaces and engines act on).
+    pub applied: ControlInputs,
+    /// Current flap angle, deg.
+    pub flap_angle_deg: Real,
+    /// Wind sampling and gust clock.
+    pub wind: WindState,
+    /// Smoothed AGL, m (`None` before the first tick).
+    pub agl_smoothed: Option<Real>,
+    /// Smoothed load factor, g.
+    pub g_load: Real,
+    /// Ground velocity at the previous tick, m/s.
+    pub prev_velocity: Option<Vec3>,
+    /// The last published signals.
+    pub signals: Signals,
+}
+
+impl State {
+    /// The state at rest: RPM 0, flaps up, gLoad 1.
+    pub fn new(aircraft: &Aircraft) -> Self {
+        let n = aircraft.engine_count();
+        Self {
+            time: 0.0,
+            engines: alloc::vec![EngineState::default(); n],
+            applied: ControlInputs::default(),
+            flap_angle_deg: 0.0,
+            wind: WindState::default(),
+            agl_smoothed: None,
+            g_load: 1.0,
+            prev_velocity: None,
+            signals: Signals::new(n),
+        }
+    }
+
+    /// The same, with a gust phase offset so that many aircraft do not gust in lockstep.
+    pub fn with_gust_seed(aircraft: &Aircraft, gust_seed: Real) -> Self {
+        let mut s = Self::new(aircraft);
+        s.wind.gust_seed = gust_seed;
+        s
+    }
+}
+
+/// Everything one tick produces. Allocate it once with [`Output::new`] and reuse it.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Output {
+    /// One impulse per panel, then the fuselage drag, then one per engine. Zero where nothing acts.
+    pub impulses: Vec<Impulse>,
+    /// Sum of the pitching-moment couples times dt, N·m·s, world frame.
+    pub torque_impulse: Vec3,
+    /// The guarded linear velocity, m/s: write it back when `guard.velocity_changed()`.
+    pub linear_velocity: Vec3,
+    /// The guarded and damped angular velocity, rad/s: write it back every tick.
+    pub angular_velocity: Vec3,
+    /// The damping multiplier this tick applied to the angular velocity.
+    pub damping_multiplier: Real,
+    /// Total thrust, N.
+    pub thrust: Real,
+    /// Each engine's thrust, N.
+    pub engine_thrust: Vec<Real>,
+    /// Wind at the aircraft, m/s, world frame.
+    pub wind: Vec3,
+    /// Airspeed vector at the centre of mass (velocity relative to the air, clamped), m/s, world.
+    pub airspeed: Vec3,
+    /// Air density, kg/m³.
+    pub density: Real,
+    /// Sum of all aerodynamic forces (surfaces and fuselage), N, world frame.
+    pub aero_force: Vec3,
+    /// What the guards did.
+    pub guard: GuardReport,
+    /// Per-panel debug data, in the order of [`Aircraft::panels`].
+    pub surfaces: Vec<SurfaceDebug>,
+    /// False when the tick was skipped by a guard reset.
+    pub ran: bool,
+}
+
+impl Output {
+    /// Buffers sized for `aircraft`.
+    pub fn new(aircraft: &Aircraft) -> Self {
+        let panels = aircraft.panels().len();
+        let engines = aircraft.engine_count();
+        Self {
+            impulses: alloc::vec![Impulse::default(); panels + 1 + engines],
+            torque_impulse: Vec3::zeros(),
+            linear_velocity: Vec3::zeros(),
+            angular_velocity: Vec3::zeros(),
+            damping_multiplier: 1.0,
+            thrust: 0.0,
+            engine_thrust: alloc::vec![0.0; engines],
+            wind: Vec3::zeros(),
+            airspeed: Vec3::zeros(),
+            density: 0.0,
+            aero_force: Vec3::zeros(),
+            guard: GuardReport::default(),
+            surfaces: alloc::vec![SurfaceDebug::default(); panels],
+            ran: false,
+        }
+    }
+
+    fn clear_forces(&mut self) {
+        for i in self.impulses.iter_mut() {
+            i.impulse = Vec3::zeros();
+        }
+        self.torque_impulse = Vec3::zeros();
+        self.aero_force = Vec3::zeros();
+        self.thrust = 0.0;
+        for t in self.engine_thrust.iter_mut() {
+            *t = 0.0;
+        }
+    }
+}
+
+/// Run the flight model for one tick of `dt` seconds. See the [module docs](self) for the order.
+///
+/// `out` must come from [`Output::new`] for the same aircraft; `state` from [`State::new`].
+///
+/// ```
+/// use pfc_core::aircraft::{AircraftDef, SurfaceDef};
+/// use pfc_core::model::{step, BodyState, Environment, Inputs, Output, State};
+/// use pfc_core::wind::ConstantWind;
+/// use pfc_core::math::Vec3;
+/// let mut def = AircraftDef::default();
+/// def.surfaces.push(SurfaceDef { position: [4.0, 0.0, 0.0], chord: 1.5, span: 5.5, ..Default::default() });
+/// let aircraft = def.validate().unwrap();
+/// let (mut state, mut out) = (State::new(&aircraft), Output::new(&aircraft));
+/// let body = BodyState { position: Vec3::new(0.0, 500.0, 0.0),
+///                        linear_velocity: Vec3::new(0.0, -2.0, -50.0), ..Default::default() };
+/// let mut calm = ConstantWind::calm();
+/// let mut env = Environment { weather: &mut calm, agl: 500.0 };
+/// step(&aircraft, &mut state, &body, &Inputs::default(), &mut env, 1.0 / 60.0, &mut out);
+/// assert!(out.aero_force.y > 0.0);                      // the wings lift
+/// assert!((out.impulses[0].impulse.y - out.impulses[1].impulse.y).abs() < 1e-3); // symmetric pair
+/// assert!((state.signals.airspeed_kmh - 3.6 * 2504f32.sqrt()).abs() < 1e-3);
+/// ```
+pub fn step(
+    aircraft: &Aircraft,
+    state: &mut State,
+    body: &BodyState,
+    inputs: &Inputs,
+    env: &mut Environment<'_>,
+    dt: Real,
+    out: &mut Output,
+) {
+    let def = aircraft.def();
+    // 1. Guards.
+    let (v, w, guard) = guards::guard_body(
+        &body.position,
+        &body.orientation,
+        body.linear_velocity,
+        body.angular_velocity,
+    );
+    out.guard = guard;
+    out.linear_velocity = v;
+    out.clear_forces();
+    if guard.reset.is_some() {
+        out.angular_velocity = Vec3::zeros();
+        out.damping_multiplier = 1.0;
+        out.ran = false;
+        state.prev_velocity = None;
+        return;
+    }
+    out.ran = true;
+    let dt = if dt.is_finite() && dt > 0.0 { dt } else { 0.0 };
+    state.time += dt;
+    let q = body.orientation;
+    let pos = body.position;
+
+    // 2. Controls.
+    let command = inputs.controls.clamped();
+    state.applied = def.input_shaper.step(&state.applied, &command, dt);
+    state.flap_angle_deg = def
+        .flaps
+        .step(state.flap_angle_deg, state.applied.flaps, dt);
+    let flap_rad = math::rad(state.flap_angle_deg);
+    let applied = state.applied;
+
+    // 3. Environment.
+    let raw_agl = if env.agl.is_finite() { env.agl } else { pos.y };
+    let agl = match state.agl_smoothed {
+        None => raw_agl,
+        Some(prev) => {
+            let a = math::clamp(dt / def.alt_agl_smoothing_tau, 0.0, 1.0);
+            prev + a * (raw_agl - prev)
+        }
+    };
+    state.agl_smoothed = Some(agl);
+    let rho = def.atmosphere.density(pos.y);
+    out.density = rho;
+
+    // 4. Wind and airspeed.
+    let wind = state
+        .wind
+        .step(&def.wind, env.weather, pos, raw_agl, state.time, dt);
+    out.wind = wind;
+    let (v_air, clamped) = guards::guard_airspeed(v - wind);
+    out.guard.airspeed_clamped = clamped;
+    out.airspeed = v_air;
+    let airspeed = v_air.norm();
+    let q_inv = q.inverse();
+    let v_air_body = q_inv * v_air;
+    let w_body = q_inv * w;
+    let com_world = pos + q * aircraft.center_of_mass();
+
+    // 5. Surfaces, and 6. fuselage drag.
+    let panels = aircraft.panels();
+    let aero_on = airspeed > MIN_AERO_AIRSPEED;
+    let mut torque = Vec3::zeros();
+    let mut total = Vec3::zeros();
+    for (i, p) in panels.iter().enumerate() {
+        let point = pos + q * p.position;
+        let delta = controls::deflection(
+            p.axis,
+            &applied,
+            aircraft.max_deflection(),
+            flap_rad,
+            p.mirrored,
+        );
+        let sf = if aero_on {
+            let flow = match def.airflow {
+                AirflowMode::CentreOfMass => v_air_body,
+                AirflowMode::PerSurface => {
+                    guards::guard_airspeed(v_air_body + w_body.cross(&p.arm)).0
+                }
+            };
+            aero::surface_force(&p.aero, &p.frame, flow, delta, rho)
+        } else {
+            SurfaceForce::default()
+        };
+        let force = q * sf.force;
+        total += force;
+        torque += q * sf.torque;
+        out.impulses[i] = Impulse {
+            impulse: force * dt,
+            point,
+        };
+        let (hc, hs) = (q * p.half_chord, q * p.half_span);
+        out.surfaces[i] = SurfaceDebug {
+            alpha_deg: math::deg(sf.alpha),
+            deflection_deg: math::deg(delta),
+            cl: sf.coefficients.cl,
+            cd: sf.coefficients.cd,
+            cm: sf.coefficients.cm,
+            airspeed: if sf.dynamic_pressure > 0.0 {
+                math::sqrt(2.0 * sf.dynamic_pressure / rho)
+            } else {
+                0.0
+            },
+            force,
+            point,
+            corners: [
+                point + hc + hs,
+                point + hc - hs,
+                point - hc - hs,
+                point - hc + hs,
+            ],
+        };
+    }
+    let n_panels = panels.len();
+    let drag = if aero_on {
+        damping::fuselage_drag(v_air, def.fuselage_drag_area, rho)
+    } else {
+        Vec3::zeros()
+    };
+    total += drag;
+    out.impulses[n_panels] = Impulse {
+        impulse: drag * dt,
+        point: com_world,
+    };
+    out.torque_impulse = torque * dt;
+    out.aero_force = total;
+
+    // 7. Engines.
+    let cmd = EngineCommand {
+        throttle: applied.throttle,
+        hull_health: inputs.hull_health,
+        destroyed: inputs.destroyed,
+        failed: inputs.failed_engines,
+    };
+    let tick = engine::step_engines(
+        &def.engine,
+        &mut state.engines,
+        &cmd,
+        dt,
+        &mut out.engine_thrust,
+    );
+    out.thrust = tick.thrust;
+    let nose = q * -Vec3::z();
+    for (k, (mount, t)) in aircraft
+        .engine_mounts()
+        .iter()
+        .zip(out.engine_thrust.iter())
+        .enumerate()
+    {
+        out.impulses[n_panels + 1 + k] = Impulse {
+            impulse: nose * (*t * dt),
+            point: pos + q * mount,
+        };
+    }
+
+    // 8. Angular damping.
+    let k = damping::angular_damping_multiplier(def.angular_damping, airspeed, dt);
+    out.damping_multiplier = k;
+    out.angular_velocity = w * k;
+
+    // 9. Signals.
+    update_signals(
+        aircraft,
+        state,
+        body,
+        v,
+        v_air_body,
+        airspeed,
+        agl,
+        tick.mean_rpm,
+        dt,
+    );
+}
+
+#[allow(clippy::too_many_arguments)]
+fn update_signals(
+    aircraft: &Aircraft,
+    state: &mut State,
+    body: &BodyState,
+    v: Vec3,
+    v_air_body: Vec3,
+    airspeed: Real,
+    agl: Real,
+    mean_rpm: Real,
+    dt: Real,
+) {
+    let def = aircraft.def();
+    let q = body.orientation;
+    let (fwd, right, up) = (q * -Vec3::z(), q * Vec3::x(), q * Vec3::y());
+    if let (Some(prev), true) = (state.prev_velocity, dt > 0.0) {
+        let accel = (v - prev) / dt + Vec3::new(0.0, GRAVITY, 0.0);
+        let raw = accel.dot(&up) / GRAVITY;
+        state.g_load += G_LOAD_SMOOTHING * (raw - state.g_load);
+    }
+    state.prev_velocity = Some(v);
+
+    let max_rpm = def.engine.max_rpm;
+    let max_def_deg = def.max_control_deflection_deg;
+    let a = state.applied;
+    let s = &mut state.signals;
+    s.airspeed_kmh = MS_TO_KMH * airspeed;
+    s.groundspeed_kmh = MS_TO_KMH * math::sqrt(v.x * v.x + v.z * v.z);
+    s.altitude_m = body.position.y;
+    s.altitude_agl_m = agl;
+    s.climb_rate_ms = v.y;
+    s.g_load = state.g_load;
+    s.rpm = mean_rpm / max_rpm;
+    s.main_rotor_rpm_scaled = if mean_rpm > 1.0 {
+        0.45 + 0.55 * mean_rpm / max_rpm
+    } else {
+        0.0
+    };
+    s.elevator_angle_deg = -a.pitch * max_def_deg;
+    s.rudder_angle_deg = -a.yaw * max_def_deg;
+    s.aileron_angle_deg = a.roll * max_def_deg;
+    s.flap_angle_deg = state.flap_angle_deg;
+    s.pitch_deg = math::deg(math::asin(math::clamp(fwd.y, -1.0, 1.0)));
+    s.bank_deg = math::deg(math::atan2(-right.y, up.y));
+    s.heading_deg = math::wrap_360(math::deg(math::atan2(fwd.x, -fwd.z)));
+    s.throttle = a.throttle;
+    if airspeed > MIN_AERO_AIRSPEED {
+        s.angle_of_attack_deg = math::deg(math::atan2(-v_air_body.y, -v_air_body.z));
+        s.sideslip_deg = math::deg(math::asin(math::clamp(v_air_body.x / airspeed, -1.0, 1.0)));
+    } else {
+        s.angle_of_attack_deg = 0.0;
+        s.sideslip_deg = 0.0;
+    }
+    for ((r, p), e) in s
+        .engine_rpm
+        .iter_mut()
+        .zip(s.propeller_angle_deg.iter_mut())
+        .zip(state.engines.iter())
+    {
+        *r = e.rpm / max_rpm;
+        *p = e.propeller_angle_deg;
+    }
+    s.sanitize();
+}

@@ -1,0 +1,196 @@
+//! Wind: a steady wind from a weather source, a boundary-layer gradient, and gusts.
+//!
+//! # The model (REFERENCE §6)
+//!
+//! Aerodynamic forces act on the airspeed, the ground velocity minus the wind. A crosswind therefore
+//! makes sideslip and weathervaning, and a headwind separates airspeed from groundspeed.
+//!
+//! 1. **Steady wind.** A [`WeatherSource`] is read every [`WIND_SAMPLE_INTERVAL`] (0.5 s: at the first
+//!    tick, then each time the timer runs out), not every tick. Its vector is multiplied by
+//!    `wind_scale`; `wind_scale = 0` means no wind at all.
+//! 2. **Gradient.** When the source is read, its vector is multiplied by the boundary-layer factor
+//!    `f + (1 − f)·clamp(AGL/H, 0, 1)`, with `f = wind_surface_fraction` and
+//!    `H = wind_gradient_height`: half the wind at the ground by default, all of it from 150 m up.
+//! 3. **Gusts**, every tick. A gust clock `t` advances by dt, and per axis
+//!    `g(t, s) = [sin(0.7t + s) + 0.6·sin(1.7t + 2.3s) + 0.3·sin(3.1t + 5.1s)] / 1.9`, so |g| ≤ 1, with
+//!    phase seeds 0 (x), 13.7 (z) and 27.3 (y) plus the aircraft's `gust_seed`. The amplitude is
+//!    `gust_intensity · |steady|`, so calm air stays calm; the vertical component is further scaled by
+//!    `gust_vertical_scale`.
+//!
+//! Wind is a vector in the world frame, m/s, pointing where the air moves. A meteorological
+//! direction ("wind from 270°") is where it comes from: [`ConstantWind::from_direction`].
+
+use crate::math::{self, Real, Vec3};
+
+/// How often the weather source is read, s.
+pub const WIND_SAMPLE_INTERVAL: Real = 0.5;
+/// Gust phase seed of the x axis.
+pub const GUST_SEED_X: Real = 0.0;
+/// Gust phase seed of the z axis.
+pub const GUST_SEED_Z: Real = 13.7;
+/// Gust phase seed of the y (vertical) axis.
+pub const GUST_SEED_Y: Real = 27.3;
+
+/// Where the steady wind comes from. Implement it for your own weather system.
+pub trait WeatherSource {
+    /// The wind at world `position` (m) and simulation time `time` (s), m/s, world frame, pointing
+    /// where the air moves.
+    fn wind(&mut self, position: Vec3, time: Real) -> Vec3;
+}
+
+/// The same wind everywhere, always.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct ConstantWind(pub Vec3);
+
+impl ConstantWind {
+    /// No wind.
+    pub fn calm() -> Self {
+        Self(Vec3::zeros())
+    }
+
+    /// A horizontal wind of `speed` m/s blowing *from* the compass direction `from_deg`
+    /// (0 = from −Z "north", 90 = from +X "east").
+    ///
+    /// ```
+    /// use pfc_core::wind::ConstantWind;
+    /// // A westerly (from 270°) blows toward +X.
+    /// let w = ConstantWind::from_direction(10.0, 270.0).0;
+    /// assert!((w.x - 10.0).abs() < 1e-5 && w.z.abs() < 1e-5);
+    /// ```
+    pub fn from_direction(speed: Real, from_deg: Real) -> Self {
+        let a = math::rad(from_deg);
+        // Heading h points along (sin h, 0, −cos h); the wind blows the opposite way.
+        Self(Vec3::new(-math::sin(a), 0.0, math::cos(a)) * speed)
+    }
+}
+
+impl WeatherSource for ConstantWind {
+    fn wind(&mut self, _position: Vec3, _time: Real) -> Vec3 {
+        self.0
+    }
+}
+
+/// A wind given by a closure `(position m, time s) -> wind m/s`.
+#[derive(Clone, Copy, Debug)]
+pub struct FnWind<F>(pub F);
+
+impl<F: FnMut(Vec3, Real) -> Vec3> WeatherSource for FnWind<F> {
+    fn wind(&mut self, position: Vec3, time: Real) -> Vec3 {
+        (self.0)(position, time)
+    }
+}
+
+impl<W: WeatherSource + ?Sized> WeatherSource for &mut W {
+    fn wind(&mut self, position: Vec3, time: Real) -> Vec3 {
+        (**self).wind(position, time)
+    }
+}
+
+/// The wind tunables.
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(default, deny_unknown_fields))]
+pub struct WindParams {
+    /// Multiplier on the weather source's wind (0 = no wind).
+    pub wind_scale: Real,
+    /// Fraction of the wind felt at the ground.
+    pub wind_surface_fraction: Real,
+    /// Height above ground where the full wind is reached, m.
+    pub wind_gradient_height: Real,
+    /// Gust amplitude as a fraction of the steady wind speed.
+    pub gust_intensity: Real,
+    /// Extra factor on the vertical gust (0..2).
+    pub gust_vertical_scale: Real,
+}
+
+impl Default for WindParams {
+    fn default() -> Self {
+        Self {
+            wind_scale: 1.0,
+            wind_surface_fraction: 0.5,
+            wind_gradient_height: 150.0,
+            gust_intensity: 0.3,
+            gust_vertical_scale: 0.5,
+        }
+    }
+}
+
+impl WindParams {
+    /// The boundary-layer factor at `agl` m: f + (1 − f)·clamp(AGL/H, 0, 1).
+    pub fn gradient_factor(&self, agl: Real) -> Real {
+        let f = self.wind_surface_fraction;
+        let h = if agl.is_nan() { 0.0 } else { agl };
+        f + (1.0 - f) * math::clamp(h / self.wind_gradient_height, 0.0, 1.0)
+    }
+}
+
+/// One axis of the gust signal, in [−1, 1].
+#[inline]
+pub fn gust_axis(t: Real, seed: Real) -> Real {
+    (math::sin(0.7 * t + seed)
+        + 0.6 * math::sin(1.7 * t + 2.3 * seed)
+        + 0.3 * math::sin(3.1 * t + 5.1 * seed))
+        / 1.9
+}
+
+/// The wind state of one aircraft.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct WindState {
+    /// The steady wind after scale and gradient, m/s (world).
+    pub steady: Vec3,
+    /// Time left until the next read of the weather source, s.
+    pub timer: Real,
+    /// Gust clock, s.
+    pub gust_clock: Real,
+    /// True once the source has been read.
+    pub sampled: bool,
+    /// How many times the source has been read.
+    pub reads: u64,
+    /// This aircraft's gust phase offset, rad, added to every axis seed.
+    pub gust_seed: Real,
+}
+
+impl WindState {
+    /// Advance by `dt` and return the wind, m/s (world): steady + gust.
+    ///
+    /// `time` is the simulation time passed to the source, `position` the body's world position and
+    /// `agl` its height above ground (m).
+    pub fn step(
+        &mut self,
+        params: &WindParams,
+        source: &mut dyn WeatherSource,
+        position: Vec3,
+        agl: Real,
+        time: Real,
+        dt: Real,
+    ) -> Vec3 {
+        self.timer -= dt;
+        if !self.sampled || self.timer <= 0.0 {
+            let raw = source.wind(position, time);
+            let raw = if math::is_finite_vec(&raw) {
+                raw
+            } else {
+                Vec3::zeros()
+            };
+            self.steady = raw * (params.wind_scale * params.gradient_factor(agl));
+            self.timer = WIND_SAMPLE_INTERVAL;
+            self.sampled = true;
+            self.reads += 1;
+        }
+        self.gust_clock += dt;
+        self.steady + gust(params, self.steady.norm(), self.gust_clock, self.gust_seed)
+    }
+}
+
+/// The gust vector, m/s, for a steady wind of `steady_speed` m/s at gust clock `t` s.
+pub fn gust(params: &WindParams, steady_speed: Real, t: Real, seed: Real) -> Vec3 {
+    let amp = params.gust_intensity * steady_speed;
+    if amp == 0.0 {
+        return Vec3::zeros();
+    }
+    Vec3::new(
+        amp * gust_axis(t, GUST_SEED_X + seed),
+        amp * params.gust_vertical_scale * gust_axis(t, GUST_SEED_Y + seed),
+        amp * gust_axis(t, GUST_SEED_Z + seed),
+    )
+}

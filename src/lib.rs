@@ -1,0 +1,1 @@
+pub use pfc_core as core;
