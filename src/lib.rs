@@ -1,1 +1,6 @@
+//! # pfc: a force-based fixed-wing flight model on rapier
+//!
+//! This is the front door. It re-exports the no_std core [`core`] (`pfc-core`) and its common names
+//! in [`prelude`].
 pub use pfc_core as core;
+pub use pfc_core::prelude;
