@@ -4,3 +4,8 @@
 //! in [`prelude`].
 pub use pfc_core as core;
 pub use pfc_core::prelude;
+
+/// The README's Rust examples, compiled and run as doctests so they stay true.
+#[cfg(doctest)]
+#[doc = include_str!("../README.md")]
+pub struct ReadmeDoctests;

@@ -36,8 +36,10 @@ use crate::wind::WindParams;
 
 /// Most panels (after mirroring) one aircraft may have.
 pub const MAX_PANELS: usize = 256;
-/// Largest stall angle magnitude a definition may give, deg.
-pub const MAX_STALL_ANGLE_DEG: Real = 89.0;
+/// Largest stall angle magnitude a definition may give, deg. Real sections stall below 25°; the
+/// limit keeps Khan & Nahon's attached-flow formula (which divides by cos αe) away from 90° across
+/// its transition window.
+pub const MAX_STALL_ANGLE_DEG: Real = 60.0;
 /// Largest `max_control_deflection_deg`, deg (the per-surface clamp).
 pub const MAX_CONTROL_DEFLECTION_DEG: Real = 45.0;
 
