@@ -1,0 +1,139 @@
+//! Helpers shared by the integration tests: tolerance checks, airflow at a given angle of attack and
+//! a small reference aircraft.
+//!
+//! Each test binary uses a different subset, so unused helpers are expected here.
+#![allow(dead_code)]
+
+use pfc_core::aircraft::{Aircraft, AircraftDef, SurfaceDef};
+use pfc_core::controls::ControlAxis;
+use pfc_core::math::{Real, Vec3};
+use pfc_core::model::{BodyState, Environment, Inputs, Output, State, step};
+use pfc_core::wind::{ConstantWind, WeatherSource};
+
+/// `actual` within `tol` of `expected`, with a message naming the quantity.
+#[track_caller]
+pub fn assert_close(actual: Real, expected: Real, tol: Real, what: &str) {
+    assert!(
+        (actual - expected).abs() <= tol,
+        "{what}: got {actual}, expected {expected} ± {tol} (off by {})",
+        (actual - expected).abs()
+    );
+}
+
+/// Vector version of [`assert_close`] (component-wise).
+#[track_caller]
+pub fn assert_vec_close(actual: Vec3, expected: Vec3, tol: Real, what: &str) {
+    for i in 0..3 {
+        assert!(
+            (actual[i] - expected[i]).abs() <= tol,
+            "{what}[{i}]: got {actual:?}, expected {expected:?} ± {tol}"
+        );
+    }
+}
+
+/// The airflow (panel velocity relative to the air) that an unrotated panel sees at angle of attack
+/// `alpha` (rad): `speed·(cos α·f − sin α·n)` with f = −Z and n = +Y, so that
+/// `atan2(−v·n, v·f) = α`.
+pub fn flow_at(alpha: Real, speed: Real) -> Vec3 {
+    Vec3::new(0.0, -alpha.sin(), -alpha.cos()) * speed
+}
+
+/// A light aircraft with 7 panels: a mirrored wing, mirrored ailerons outboard, a mirrored
+/// elevator behind the centre of mass and one fin on the centre line (normal to the right).
+pub fn light_aircraft_def() -> AircraftDef {
+    let mut def = AircraftDef::default();
+    def.surfaces = vec![
+        SurfaceDef {
+            name: "wing".into(),
+            position: [2.5, 0.0, 0.0],
+            chord: 1.5,
+            span: 4.0,
+            aspect_ratio_override: 7.3,
+            ..Default::default()
+        },
+        SurfaceDef {
+            name: "aileron".into(),
+            position: [5.0, 0.0, 0.0],
+            chord: 1.5,
+            span: 1.0,
+            flap_fraction: 0.25,
+            aspect_ratio_override: 7.3,
+            control_axis: ControlAxis::Aileron,
+            ..Default::default()
+        },
+        SurfaceDef {
+            name: "elevator".into(),
+            position: [0.9, 0.0, 4.5],
+            chord: 1.0,
+            span: 1.8,
+            flap_fraction: 0.4,
+            control_axis: ControlAxis::Elevator,
+            ..Default::default()
+        },
+        SurfaceDef {
+            name: "fin".into(),
+            position: [0.0, 0.8, 4.6],
+            rotation_deg: [0.0, 0.0, -90.0],
+            mirror: false,
+            chord: 1.2,
+            span: 1.4,
+            flap_fraction: 0.35,
+            control_axis: ControlAxis::Rudder,
+            ..Default::default()
+        },
+    ];
+    def
+}
+
+/// [`light_aircraft_def`], validated.
+pub fn light_aircraft() -> Aircraft {
+    light_aircraft_def()
+        .validate()
+        .expect("the reference aircraft validates")
+}
+
+/// One tick of `aircraft` from a fresh state, with the given weather source and AGL.
+pub fn one_tick(
+    aircraft: &Aircraft,
+    body: &BodyState,
+    inputs: &Inputs,
+    weather: &mut dyn WeatherSource,
+    agl: Real,
+    dt: Real,
+) -> (State, Output) {
+    let mut state = State::new(aircraft);
+    let mut out = Output::new(aircraft);
+    let mut env = Environment { weather, agl };
+    step(aircraft, &mut state, body, inputs, &mut env, dt, &mut out);
+    (state, out)
+}
+
+/// One tick in calm air, 1000 m above the ground.
+pub fn calm_tick(
+    aircraft: &Aircraft,
+    body: &BodyState,
+    inputs: &Inputs,
+    dt: Real,
+) -> (State, Output) {
+    let mut calm = ConstantWind::calm();
+    one_tick(aircraft, body, inputs, &mut calm, 1000.0, dt)
+}
+
+/// The total torque the tick's impulses exert about the world point `about`, N·m (world frame):
+/// Σ (point − about) × impulse / dt, plus the pure couples.
+pub fn torque_about(out: &Output, about: Vec3, dt: Real) -> Vec3 {
+    let mut t = out.torque_impulse;
+    for i in &out.impulses {
+        t += (i.point - about).cross(&i.impulse);
+    }
+    t / dt
+}
+
+/// A level body 1000 m up, flying along −Z at `speed` m/s with `alpha` (rad) of angle of attack.
+pub fn level_body(speed: Real, alpha: Real) -> BodyState {
+    BodyState {
+        position: Vec3::new(0.0, 1000.0, 0.0),
+        linear_velocity: flow_at(alpha, speed),
+        ..Default::default()
+    }
+}
