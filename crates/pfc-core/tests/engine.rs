@@ -1,0 +1,231 @@
+//! Engines (REFERENCE §4): the spool rate, the worked numbers, health, destruction and failure.
+
+mod common;
+
+use common::{assert_close, assert_vec_close, calm_tick, level_body};
+use pfc_core::aircraft::AircraftDef;
+use pfc_core::controls::ControlInputs;
+use pfc_core::engine::{EngineCommand, EngineDef, EngineState, MIN_THRUST_FRACTION, step_engines};
+use pfc_core::math::{Real, Vec3};
+use pfc_core::model::{Environment, Inputs, Output, State, step};
+use pfc_core::wind::ConstantWind;
+
+const DT: Real = 1.0 / 1000.0;
+
+fn full() -> EngineCommand {
+    EngineCommand {
+        throttle: 1.0,
+        hull_health: 1.0,
+        destroyed: false,
+        failed: 0,
+    }
+}
+
+#[test]
+fn spool_rate_is_1350_rpm_per_second() {
+    let d = EngineDef::default();
+    assert_eq!(d.rpm_slew(), 1350.0);
+    let mut e = [EngineState::default()];
+    let mut t = [0.0];
+    step_engines(&d, &mut e, &full(), 0.1, &mut t);
+    assert_close(e[0].rpm, 135.0, 1e-4, "RPM after 0.1 s");
+    assert_eq!(t[0], 0.0, "below idle there is no thrust");
+}
+
+#[test]
+fn worked_numbers_idle_at_0_593_s_full_at_2_s() {
+    let d = EngineDef::default();
+    let mut e = [EngineState::default()];
+    let mut t = [0.0];
+    let (mut idle_tick, mut full_tick) = (None, None);
+    for tick in 1..=2100u32 {
+        step_engines(&d, &mut e, &full(), DT, &mut t);
+        if idle_tick.is_none() && e[0].rpm >= 800.0 {
+            idle_tick = Some(tick);
+        }
+        if full_tick.is_none() && e[0].rpm == 2700.0 {
+            full_tick = Some(tick);
+        }
+    }
+    // 800 / 1350 = 0.5926 s: the 593rd tick at 1 kHz; 2700 / 1350 = 2.0 s.
+    let idle_tick = idle_tick.expect("passes idle");
+    let full_tick = full_tick.expect("reaches full RPM");
+    assert!(
+        (592..=594).contains(&idle_tick),
+        "idle reached at tick {idle_tick}"
+    );
+    assert!(
+        (1999..=2001).contains(&full_tick),
+        "2700 RPM reached at tick {full_tick}"
+    );
+    assert_eq!(e[0].rpm, 2700.0, "it stays at the governed RPM");
+    assert_eq!(t[0], 2500.0, "full thrust");
+}
+
+#[test]
+fn thrust_fraction_and_its_dead_band() {
+    let d = EngineDef::default();
+    assert_eq!(d.thrust_fraction(800.0), 0.0, "idle");
+    assert_eq!(d.thrust_fraction(0.0), 0.0, "below idle");
+    assert_eq!(d.thrust_fraction(2700.0), 1.0, "max");
+    assert_eq!(d.thrust_fraction(3000.0), 1.0, "clamped above max");
+    assert_close(d.thrust_fraction(1750.0), 0.5, 1e-6, "halfway");
+    // 1 RPM above idle is 1/1900 = 0.00053 ≤ 0.001: no thrust. 3 RPM is 0.0016: thrust.
+    assert_eq!(MIN_THRUST_FRACTION, 0.001);
+    assert_eq!(d.thrust_fraction(801.0), 0.0);
+    assert_eq!(d.thrust(801.0, 1.0), 0.0);
+    assert_close(
+        d.thrust_fraction(803.0),
+        3.0 / 1900.0,
+        1e-6,
+        "just above the dead band",
+    );
+    assert_close(
+        d.thrust(803.0, 1.0),
+        2500.0 * 3.0 / 1900.0,
+        1e-3,
+        "thrust just above",
+    );
+    assert_close(
+        d.target_rpm(0.5),
+        1750.0,
+        1e-4,
+        "governed RPM at half throttle",
+    );
+}
+
+#[test]
+fn health_multiplier() {
+    let d = EngineDef::default();
+    assert_close(d.health_multiplier(0.0), 0.25, 1e-7, "health 0");
+    assert_close(d.health_multiplier(0.5), 0.625, 1e-7, "health 0.5");
+    assert_close(d.health_multiplier(1.0), 1.0, 1e-7, "health 1");
+    assert_close(d.health_multiplier(2.0), 1.0, 1e-7, "health clamped to 1");
+    assert_close(
+        d.health_multiplier(Real::NAN),
+        0.25,
+        1e-7,
+        "NaN health counts as wrecked",
+    );
+    assert_close(
+        d.thrust(2700.0, 0.5),
+        1562.5,
+        1e-3,
+        "full RPM at half health",
+    );
+}
+
+#[test]
+fn destroyed_snaps_rpm_to_zero_and_makes_no_thrust() {
+    let d = EngineDef::default();
+    let mut e = [EngineState {
+        rpm: 2700.0,
+        propeller_angle_deg: 10.0,
+    }];
+    let mut t = [1.0];
+    let cmd = EngineCommand {
+        destroyed: true,
+        ..full()
+    };
+    let tick = step_engines(&d, &mut e, &cmd, DT, &mut t);
+    assert_eq!(e[0].rpm, 0.0);
+    assert_eq!((t[0], tick.thrust, tick.mean_rpm), (0.0, 0.0, 0.0));
+}
+
+#[test]
+fn failed_engine_spools_down_and_makes_no_thrust() {
+    let d = EngineDef {
+        num_engines: 2,
+        ..Default::default()
+    };
+    let mut e = [EngineState {
+        rpm: 2700.0,
+        propeller_angle_deg: 0.0,
+    }; 2];
+    let mut t = [0.0; 2];
+    let cmd = EngineCommand {
+        failed: 0b10,
+        ..full()
+    };
+    let tick = step_engines(&d, &mut e, &cmd, 0.5, &mut t);
+    assert_eq!(e[0].rpm, 2700.0, "the good engine keeps running");
+    assert_eq!(t[0], 2500.0);
+    assert_close(
+        e[1].rpm,
+        2700.0 - 675.0,
+        1e-3,
+        "failed engine: −1350 RPM/s for 0.5 s",
+    );
+    assert_eq!(
+        t[1], 0.0,
+        "a failed engine makes no thrust, even while still turning"
+    );
+    assert_eq!(tick.thrust, 2500.0);
+    assert_close(tick.mean_rpm, (2700.0 + 2025.0) / 2.0, 1e-3, "mean RPM");
+    for _ in 0..4 {
+        step_engines(&d, &mut e, &cmd, 0.5, &mut t);
+    }
+    assert_eq!(e[1].rpm, 0.0, "spooled down to 0 after 2 s");
+}
+
+#[test]
+fn propeller_angle_advances_by_rpm_times_6_dt() {
+    let d = EngineDef::default();
+    let mut e = [EngineState {
+        rpm: 2700.0,
+        propeller_angle_deg: 300.0,
+    }];
+    let mut t = [0.0];
+    step_engines(&d, &mut e, &full(), 0.01, &mut t);
+    // 2700·6·0.01 = 162°, 300 + 162 = 462 → 102.
+    assert_close(
+        e[0].propeller_angle_deg,
+        102.0,
+        1e-3,
+        "propeller angle, wrapped",
+    );
+}
+
+#[test]
+fn tick_thrust_along_the_nose_at_the_centre_of_mass() {
+    let mut def = AircraftDef::default();
+    def.center_of_mass = [0.0, -0.2, 0.5];
+    let a = def.validate().unwrap();
+    let mut state = State::new(&a);
+    state.engines[0].rpm = 2700.0;
+    let mut out = Output::new(&a);
+    let body = level_body(0.0, 0.0);
+    let inputs = Inputs {
+        controls: ControlInputs {
+            throttle: 1.0,
+            ..Default::default()
+        },
+        ..Default::default()
+    };
+    let mut calm = ConstantWind::calm();
+    let mut env = Environment {
+        weather: &mut calm,
+        agl: 10.0,
+    };
+    let dt = 0.02;
+    step(&a, &mut state, &body, &inputs, &mut env, dt, &mut out);
+    // No panels: impulses are [fuselage, engine].
+    let j = out.impulses[1];
+    assert_eq!(out.thrust, 2500.0);
+    assert_vec_close(
+        j.impulse,
+        Vec3::new(0.0, 0.0, -50.0),
+        1e-4,
+        "thrust impulse",
+    );
+    assert_vec_close(
+        j.point,
+        body.position + Vec3::new(0.0, -0.2, 0.5),
+        1e-4,
+        "at the CoM",
+    );
+    // At rest there is no aerodynamic force.
+    assert_eq!(out.impulses[0].impulse, Vec3::zeros());
+    let (s, _) = calm_tick(&a, &body, &inputs, dt);
+    assert_eq!(s.engines[0].rpm, 27.0, "from rest: 1350·0.02");
+}
