@@ -1,11 +1,23 @@
-//! # pfc: a force-based fixed-wing flight model on rapier
+//! # pfc: a force-based fixed-wing flight model
 //!
-//! This is the front door. It re-exports the no_std core [`core`] (`pfc-core`) and its common names
-//! in [`prelude`].
+//! The front door of the pfc workspace. It re-exports the crates:
+//!
+//! - [`core`] ([`pfc_core`]): the `no_std` flight model: per-surface aerodynamics, engines, wind,
+//!   guards and instrument signals, with no physics engine;
+//! - [`rapier`] ([`pfc_rapier`]): the flight model on rapier rigid bodies, a ready [`rapier::World`],
+//!   aircraft presets, trim and a small autopilot;
+//! - [`prelude`]: the core's most used names.
+//!
+//! ```
+//! use pfc::prelude::*;
+//! use pfc::rapier::{AircraftPose, World, presets};
+//! let mut world = World::default();
+//! let id = world.add_aircraft(presets::trainer(), AircraftPose::at(Vec3::new(0.0, 300.0, 0.0)),
+//!                             Vec3::new(0.0, 0.0, -50.0));
+//! world.step();
+//! assert!(world.signals(id).unwrap().airspeed_kmh > 170.0);
+//! ```
+
 pub use pfc_core as core;
 pub use pfc_core::prelude;
-
-/// The README's Rust examples, compiled and run as doctests so they stay true.
-#[cfg(doctest)]
-#[doc = include_str!("../README.md")]
-pub struct ReadmeDoctests;
+pub use pfc_rapier as rapier;

@@ -1,0 +1,120 @@
+//! Debug draw: line segments in world coordinates that any renderer can draw.
+//!
+//! [`flight_lines`] (or [`crate::World::debug_lines`]) emits, for one aircraft:
+//!
+//! | what | from | length | colour |
+//! |---|---|---|---|
+//! | each panel's aerodynamic force, when \|F\| > [`MIN_FORCE_N`] | the panel centre | [`FORCE_SCALE_M_PER_N`] m per N | green |
+//! | each panel's extent: centre ± chord/2 ± span/2 | the 4 corners, closed outline | | magenta |
+//! | body axes: forward, right, up | the body origin | [`AXIS_LENGTH_M`] | red, green, blue |
+//! | the wind at the aircraft | the body origin | [`WIND_SCALE_M_PER_MS`] m per m/s | cyan |
+//! | the flight-path direction (ground velocity) | the body origin | [`FLIGHT_PATH_LENGTH_M`] | yellow |
+//! | the net aerodynamic force | the body origin | [`FORCE_SCALE_M_PER_N`] m per N | white |
+//!
+//! Forces, extents and wind come from the last tick; the axes and the flight path from the body's
+//! current pose and velocity.
+//!
+//! # With rapier's debug renderer
+//!
+//! rapier's `DebugRenderPipeline` (feature `debug-render` of rapier3d) draws colliders through your
+//! `DebugRenderBackend`. Draw pfc's lines with the same backend after it, e.g.
+//! `backend.draw_line(DebugRenderObject::Other, Vector::from(l.a), Vector::from(l.b), l.color)`
+//! for each [`DebugLine`] — rapier's colours are `[f32; 4]` too (note: rapier's are HSLA; convert
+//! [`DebugLine::color`], which is RGBA, if your backend expects HSLA). In Bevy, feed them to
+//! `Gizmos::line`.
+
+use pfc_core::math::{Real, Vec3};
+use rapier3d::prelude::RigidBody;
+
+use crate::body::FlightBody;
+use crate::convert;
+
+/// Length of a force arrow per newton, m/N.
+pub const FORCE_SCALE_M_PER_N: Real = 0.0005;
+/// Forces at or below this are not drawn, N.
+pub const MIN_FORCE_N: Real = 1.0;
+/// Length of each body axis, m.
+pub const AXIS_LENGTH_M: Real = 3.0;
+/// Length of the wind vector per m/s, m.
+pub const WIND_SCALE_M_PER_MS: Real = 1.0;
+/// Length of the flight-path direction, m.
+pub const FLIGHT_PATH_LENGTH_M: Real = 10.0;
+
+/// Green, RGBA.
+pub const GREEN: [Real; 4] = [0.0, 1.0, 0.0, 1.0];
+/// Magenta, RGBA.
+pub const MAGENTA: [Real; 4] = [1.0, 0.0, 1.0, 1.0];
+/// Red, RGBA.
+pub const RED: [Real; 4] = [1.0, 0.0, 0.0, 1.0];
+/// Blue, RGBA.
+pub const BLUE: [Real; 4] = [0.0, 0.0, 1.0, 1.0];
+/// Cyan, RGBA.
+pub const CYAN: [Real; 4] = [0.0, 1.0, 1.0, 1.0];
+/// Yellow, RGBA.
+pub const YELLOW: [Real; 4] = [1.0, 1.0, 0.0, 1.0];
+/// White, RGBA.
+pub const WHITE: [Real; 4] = [1.0, 1.0, 1.0, 1.0];
+
+/// One segment to draw, world frame.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct DebugLine {
+    /// Start, m.
+    pub a: [Real; 3],
+    /// End, m.
+    pub b: [Real; 3],
+    /// Colour, linear RGBA in [0, 1].
+    pub color: [Real; 4],
+}
+
+impl DebugLine {
+    fn new(a: Vec3, b: Vec3, color: [Real; 4]) -> Self {
+        Self {
+            a: convert::to_array(a),
+            b: convert::to_array(b),
+            color,
+        }
+    }
+}
+
+/// Append the debug lines of `flight` flying `body` to `out` (see the [module](self) table).
+pub fn flight_lines(flight: &FlightBody, body: &RigidBody, out: &mut Vec<DebugLine>) {
+    let o = flight.output();
+    for s in &o.surfaces {
+        if s.force.norm() > MIN_FORCE_N {
+            out.push(DebugLine::new(
+                s.point,
+                s.point + s.force * FORCE_SCALE_M_PER_N,
+                GREEN,
+            ));
+        }
+        for k in 0..4 {
+            out.push(DebugLine::new(
+                s.corners[k],
+                s.corners[(k + 1) % 4],
+                MAGENTA,
+            ));
+        }
+    }
+    let state = convert::body_state(body);
+    let (p, q) = (state.position, state.orientation);
+    for (axis, color) in [(-Vec3::z(), RED), (Vec3::x(), GREEN), (Vec3::y(), BLUE)] {
+        out.push(DebugLine::new(p, p + q * axis * AXIS_LENGTH_M, color));
+    }
+    out.push(DebugLine::new(p, p + o.wind * WIND_SCALE_M_PER_MS, CYAN));
+    let v = state.linear_velocity;
+    let speed = v.norm();
+    if speed > 0.0 && speed.is_finite() {
+        out.push(DebugLine::new(
+            p,
+            p + v * (FLIGHT_PATH_LENGTH_M / speed),
+            YELLOW,
+        ));
+    }
+    if o.aero_force.norm() > MIN_FORCE_N {
+        out.push(DebugLine::new(
+            p,
+            p + o.aero_force * FORCE_SCALE_M_PER_N,
+            WHITE,
+        ));
+    }
+}
