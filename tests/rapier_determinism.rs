@@ -1,0 +1,137 @@
+//! Bit-identity: run twice, many aircraft against one alone, snapshot and restore, and (with the
+//! `enhanced-determinism` feature) a golden digest.
+
+use pfc::prelude::*;
+use pfc::rapier::{AircraftId, AircraftPose, Spawn, World, WorldConfig, presets};
+
+/// The bits of an aircraft's body state and signals.
+fn bits(world: &World, id: AircraftId) -> Vec<u32> {
+    let b = world.body_state(id).unwrap();
+    let s = world.signals(id).unwrap();
+    let mut v: Vec<u32> = [b.position, b.linear_velocity, b.angular_velocity]
+        .iter()
+        .flat_map(|x| x.iter().map(|c| c.to_bits()).collect::<Vec<_>>())
+        .collect();
+    v.extend(b.orientation.coords.iter().map(|c| c.to_bits()));
+    v.extend(s.values().iter().map(|x| x.to_bits()));
+    v
+}
+
+fn windy() -> Box<ConstantWind> {
+    Box::new(ConstantWind::from_direction(8.0, 300.0))
+}
+
+/// A trainer in flight with fixed controls, in gusty wind, with a given gust seed.
+fn flying(position: Vec3, seed: Real) -> Spawn {
+    Spawn::new(AircraftPose::from_attitude(position, 30.0, 2.0, 5.0))
+        .forward_speed(48.0)
+        .gust_seed(seed)
+        .engine_rpm(2000.0)
+        .controls(ControlInputs { pitch: 0.05, roll: 0.1, yaw: -0.05, throttle: 0.6, flaps: 0.0 })
+}
+
+#[test]
+fn two_runs_with_the_same_seed_are_bit_identical() {
+    let run = || {
+        let mut w = World::new(WorldConfig { seed: 7, ..Default::default() });
+        w.set_weather(windy());
+        let trainer = std::sync::Arc::new(presets::trainer());
+        let a = w.spawn(trainer.clone(), &flying(Vec3::new(0.0, 400.0, 0.0), 1.0));
+        let g = pfc::rapier::world::gear_height(&trainer);
+        let b = w.spawn(trainer, &Spawn::on_runway(g).controls(ControlInputs { throttle: 1.0, ..Default::default() }));
+        for _ in 0..2000 {
+            w.step();
+        }
+        (bits(&w, a), bits(&w, b), w.digest())
+    };
+    assert_eq!(run(), run());
+}
+
+#[test]
+fn an_aircraft_among_seven_others_evolves_exactly_as_alone() {
+    let trainer = std::sync::Arc::new(presets::trainer());
+    let here = Vec3::new(0.0, 600.0, 0.0);
+    let mut alone = World::default();
+    alone.set_weather(windy());
+    let a = alone.spawn(trainer.clone(), &flying(here, 0.7));
+
+    let mut crowd = World::default();
+    crowd.set_weather(windy());
+    let twin = std::sync::Arc::new(presets::load("twin").unwrap());
+    // Three before it, four after it: far apart, in flight, different types and controls.
+    for k in 0..3 {
+        let p = Vec3::new(2000.0 * (k as Real + 1.0), 500.0 + 50.0 * k as Real, -1000.0);
+        crowd.spawn(twin.clone(), &flying(p, k as Real));
+    }
+    let c = crowd.spawn(trainer.clone(), &flying(here, 0.7));
+    for k in 0..4 {
+        let p = Vec3::new(-2000.0 * (k as Real + 1.0), 700.0, 1500.0 * k as Real);
+        let mut s = flying(p, 3.0 + k as Real);
+        s.inputs.controls.roll = -0.3;
+        crowd.spawn(trainer.clone(), &s);
+    }
+    assert_eq!(crowd.aircraft_count(), 8);
+    for step in 0..600 {
+        alone.step();
+        crowd.step();
+        assert_eq!(bits(&alone, a), bits(&crowd, c), "diverged at step {step}");
+    }
+}
+
+#[test]
+fn a_restored_snapshot_replays_bit_identically_through_ground_contact() {
+    let trainer = presets::trainer();
+    let g = pfc::rapier::world::gear_height(&trainer);
+    let mut w = World::default();
+    w.set_weather(windy());
+    // Dropped from 0.5 m above its gear, full throttle: bounces, settles, rolls.
+    let id = w.spawn(
+        trainer,
+        &Spawn::on_runway(g + 0.5).controls(ControlInputs { throttle: 1.0, ..Default::default() }),
+    );
+    for _ in 0..30 {
+        w.step();
+    }
+    let snap = w.snapshot();
+    let mut trace = Vec::new();
+    for _ in 0..500 {
+        w.step();
+        trace.push(bits(&w, id));
+    }
+    assert!(w.narrow_phase.contact_pairs().any(|p| p.has_any_active_contact()), "no ground contact");
+    w.restore(&snap);
+    assert_eq!(w.steps(), snap.steps());
+    for (k, expected) in trace.iter().enumerate() {
+        w.step();
+        assert_eq!(&bits(&w, id), expected, "diverged at step {k} after restore");
+    }
+}
+
+/// With rapier's `enhanced-determinism`: 10 000 steps, twice, bit-identical, and a golden digest.
+///
+/// Run with
+/// `cargo test -p pfc --features enhanced-determinism --test rapier_determinism --target-dir target/det`.
+#[cfg(feature = "enhanced-determinism")]
+#[test]
+fn golden_digest_after_ten_thousand_steps() {
+    let run = || {
+        let mut w = World::new(WorldConfig { seed: 42, ..Default::default() });
+        w.set_weather(windy());
+        let trainer = std::sync::Arc::new(presets::trainer());
+        let g = pfc::rapier::world::gear_height(&trainer);
+        w.spawn(trainer.clone(), &flying(Vec3::new(0.0, 400.0, 0.0), 0.3));
+        w.spawn(trainer, &Spawn::on_runway(g).controls(ControlInputs { throttle: 1.0, pitch: 0.2, ..Default::default() }));
+        for _ in 0..10_000 {
+            w.step();
+        }
+        w.digest()
+    };
+    let d = run();
+    assert_eq!(d, run(), "two runs differ");
+    // Update deliberately when the numbers change on purpose; print with --nocapture.
+    println!("golden digest: {d:#018x}");
+    assert_eq!(d, GOLDEN_DIGEST, "the numbers changed: {d:#018x}");
+}
+
+#[cfg(feature = "enhanced-determinism")]
+const GOLDEN_DIGEST: u64 = 0;
