@@ -3,7 +3,7 @@
 //! Two models:
 //!
 //! - [`AtmosphereModel::Linear`], the original add-on's: ρ = ρ0 − falloff·h, never below
-//!   [`MIN_DENSITY`]. With the defaults (ρ0 = 1.225 kg/m³, 0.0001 per m) density falls by 0.1 kg/m³
+//!   [`MIN_DENSITY`], and held below [`ISA_FLOOR`] (−1000 m). With the defaults (ρ0 = 1.225 kg/m³, 0.0001 per m) density falls by 0.1 kg/m³
 //!   per kilometre and reaches the floor at 11.25 km. Cheap, and within 3 % of the standard
 //!   atmosphere below 1 km, but 23 % low at 5 km.
 //! - [`AtmosphereModel::Isa`], the International Standard Atmosphere (ICAO Doc 7488): a troposphere
@@ -24,7 +24,9 @@ pub const ISA_LAPSE: Real = 0.0065;
 pub const ISA_TROPOPAUSE: Real = 11_000.0;
 /// Highest altitude the ISA model covers, m; above it the density is held.
 pub const ISA_CEILING: Real = 20_000.0;
-/// Lowest altitude the ISA model covers (the Dead Sea is −430 m), m.
+/// Lowest altitude either model covers (the Dead Sea is −430 m), m; below it the density is held.
+/// Without it the linear model's density grows without bound underground (a body teleported to
+/// y = −10³⁷ would see ρ ≈ 10³³ kg/m³ and overflow every force).
 pub const ISA_FLOOR: Real = -1_000.0;
 /// Exponent g0·M/(R·L) − 1 of the troposphere's density law (dimensionless).
 const ISA_DENSITY_EXPONENT: Real = 4.255_88;
@@ -77,7 +79,13 @@ impl Atmosphere {
     /// assert!((isa.density(5000.0) - 0.7364).abs() < 1e-3);
     /// ```
     pub fn density(&self, altitude: Real) -> Real {
-        let h = if altitude.is_nan() { 0.0 } else { altitude };
+        let h = if altitude.is_nan() {
+            0.0
+        } else if altitude < ISA_FLOOR {
+            ISA_FLOOR
+        } else {
+            altitude
+        };
         match self.model {
             AtmosphereModel::Linear => {
                 let rho = self.air_density_sea_level - self.density_falloff * h;

@@ -7,7 +7,9 @@
 //! 1. A non-finite linear velocity, a speed above [`RESET_SPEED`] (|v|² > 10¹²), or a non-finite
 //!    angular velocity, position or orientation **resets** linear and angular velocity to zero, and
 //!    the tick does nothing else. (The original add-on checked only the linear velocity, so a NaN
-//!    angular velocity survived; pfc checks all four.)
+//!    angular velocity survived; pfc checks all four.) A zero orientation quaternion counts as
+//!    non-finite; one that is finite but far from unit length is renormalized
+//!    ([`guard_orientation`]), because rotating by a quaternion of length 10³⁰ overflows.
 //! 2. A body speed above [`MAX_BODY_SPEED`] (600 m/s) is scaled down to it and written back.
 //! 3. An angular speed above [`MAX_ANGULAR_SPEED`] (40 rad/s) is scaled down to it and written back.
 //! 4. An airspeed above [`MAX_AIRSPEED`] (400 m/s) is scaled down to it, for the aerodynamics only.
@@ -26,6 +28,9 @@ pub const MAX_BODY_SPEED: Real = 600.0;
 pub const MAX_ANGULAR_SPEED: Real = 40.0;
 /// Largest airspeed the aerodynamics will see, m/s.
 pub const MAX_AIRSPEED: Real = 400.0;
+/// How far |q|² of an orientation may stray from 1 before the guard renormalizes it. Physics
+/// engines renormalize far tighter than this, so their orientations pass through untouched.
+pub const ORIENTATION_NORM_TOLERANCE: Real = 1.0e-3;
 
 /// Why a tick was reset.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -38,7 +43,7 @@ pub enum ResetReason {
     NonFiniteAngularVelocity,
     /// The position had a NaN or infinite component.
     NonFinitePosition,
-    /// The orientation had a NaN or infinite component.
+    /// The orientation had a NaN or infinite component, or was the zero quaternion.
     NonFiniteOrientation,
 }
 
@@ -68,14 +73,47 @@ impl GuardReport {
 }
 
 /// Scale `v` down to length `max` when it is longer. Returns the vector and whether it was clamped.
+///
+/// Finite vectors whose squared length overflows (components beyond about 10¹⁹) are still scaled to
+/// `max` along their direction, not collapsed to zero.
 #[inline]
 pub fn clamp_length(v: Vec3, max: Real) -> (Vec3, bool) {
     let sq = v.norm_squared();
     if sq > max * max {
-        (v * (max / math::sqrt(sq)), true)
+        if sq.is_finite() {
+            (v * (max / math::sqrt(sq)), true)
+        } else {
+            // |v|² overflowed: measure the direction on a copy scaled into range first.
+            let m = v.amax();
+            let u = v / m;
+            (u * (max / math::sqrt(u.norm_squared())), true)
+        }
     } else {
         (v, false)
     }
+}
+
+/// The orientation the tick may rotate by: `q` itself when |q|² is within
+/// [`ORIENTATION_NORM_TOLERANCE`] of 1, `q` renormalized when it is finite but off, and `None` when
+/// it has a NaN or infinite component or is zero.
+pub fn guard_orientation(q: &Quat) -> Option<Quat> {
+    let c = q.quaternion();
+    if !c.coords.iter().all(|x| x.is_finite()) {
+        return None;
+    }
+    let sq = c.norm_squared();
+    if math::abs(sq - 1.0) <= ORIENTATION_NORM_TOLERANCE {
+        return Some(*q);
+    }
+    // Scale into range before measuring, so that components of 10³⁰ do not overflow |q|².
+    let m = c.coords.amax();
+    if m == 0.0 {
+        return None;
+    }
+    let scaled = c / m;
+    Some(Quat::new_unchecked(
+        scaled / math::sqrt(scaled.norm_squared()),
+    ))
 }
 
 /// Rules 1 to 3 on a body state.
@@ -95,7 +133,7 @@ pub fn guard_body(
         Some(ResetReason::NonFiniteAngularVelocity)
     } else if !math::is_finite_vec(position) {
         Some(ResetReason::NonFinitePosition)
-    } else if !orientation.coords.iter().all(|c| c.is_finite()) {
+    } else if guard_orientation(orientation).is_none() {
         Some(ResetReason::NonFiniteOrientation)
     } else {
         None

@@ -47,7 +47,7 @@
 //! | `std` | yes | float math through std |
 //! | `libm` | no | float math through the pure-Rust `libm` crate, for `no_std` targets |
 //! | `serde` | no | `Serialize`/`Deserialize` for every definition type |
-//! | `toml` | no | [`aircraft::AircraftDef::from_toml_str`] (implies `serde` and `std`) |
+//! | `toml` | no | `aircraft::AircraftDef::from_toml_str` and `to_toml_string` (implies `serde` and `std`) |
 //!
 //! One of `std` or `libm` is required. A `no_std` build:
 //! `cargo build -p pfc-core --no-default-features --features libm --target thumbv7em-none-eabihf`.

@@ -306,7 +306,8 @@ pub fn step(
     out.ran = true;
     let dt = if dt.is_finite() && dt > 0.0 { dt } else { 0.0 };
     state.time += dt;
-    let q = body.orientation;
+    // The guard has checked that the orientation can be renormalized.
+    let q = guards::guard_orientation(&body.orientation).unwrap_or_else(Quat::identity);
     let pos = body.position;
 
     // 2. Controls.
@@ -450,7 +451,8 @@ pub fn step(
     update_signals(
         aircraft,
         state,
-        body,
+        &pos,
+        &q,
         v,
         v_air_body,
         airspeed,
@@ -464,7 +466,8 @@ pub fn step(
 fn update_signals(
     aircraft: &Aircraft,
     state: &mut State,
-    body: &BodyState,
+    pos: &Vec3,
+    q: &Quat,
     v: Vec3,
     v_air_body: Vec3,
     airspeed: Real,
@@ -473,7 +476,6 @@ fn update_signals(
     dt: Real,
 ) {
     let def = aircraft.def();
-    let q = body.orientation;
     let (fwd, right, up) = (q * -Vec3::z(), q * Vec3::x(), q * Vec3::y());
     if let (Some(prev), true) = (state.prev_velocity, dt > 0.0) {
         let accel = (v - prev) / dt + Vec3::new(0.0, GRAVITY, 0.0);
@@ -488,7 +490,7 @@ fn update_signals(
     let s = &mut state.signals;
     s.airspeed_kmh = MS_TO_KMH * airspeed;
     s.groundspeed_kmh = MS_TO_KMH * math::sqrt(v.x * v.x + v.z * v.z);
-    s.altitude_m = body.position.y;
+    s.altitude_m = pos.y;
     s.altitude_agl_m = agl;
     s.climb_rate_ms = v.y;
     s.g_load = state.g_load;

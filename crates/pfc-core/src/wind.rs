@@ -20,10 +20,15 @@
 //! Wind is a vector in the world frame, m/s, pointing where the air moves. A meteorological
 //! direction ("wind from 270°") is where it comes from: [`ConstantWind::from_direction`].
 
+use crate::guards::clamp_length;
 use crate::math::{self, Real, Vec3};
 
 /// How often the weather source is read, s.
 pub const WIND_SAMPLE_INTERVAL: Real = 0.5;
+/// Largest steady wind, and largest gust amplitude, the model accepts, m/s. The strongest surface
+/// gust ever measured is 113 m/s; a source reporting more than the airspeed clamp (400 m/s) is
+/// broken, and an unbounded one would overflow the gusts to infinity.
+pub const MAX_WIND_SPEED: Real = 400.0;
 /// Gust phase seed of the x axis.
 pub const GUST_SEED_X: Real = 0.0;
 /// Gust phase seed of the z axis.
@@ -167,12 +172,14 @@ impl WindState {
         self.timer -= dt;
         if !self.sampled || self.timer <= 0.0 {
             let raw = source.wind(position, time);
-            let raw = if math::is_finite_vec(&raw) {
-                raw
+            let k = params.wind_scale * params.gradient_factor(agl);
+            // A non-finite source reads as calm; an absurd one is limited to MAX_WIND_SPEED after
+            // scaling (limiting `raw` to MAX/k first keeps `raw·k` from overflowing).
+            self.steady = if k > 0.0 && math::is_finite_vec(&raw) {
+                clamp_length(raw, MAX_WIND_SPEED / k).0 * k
             } else {
                 Vec3::zeros()
             };
-            self.steady = raw * (params.wind_scale * params.gradient_factor(agl));
             self.timer = WIND_SAMPLE_INTERVAL;
             self.sampled = true;
             self.reads += 1;
@@ -185,6 +192,11 @@ impl WindState {
 /// The gust vector, m/s, for a steady wind of `steady_speed` m/s at gust clock `t` s.
 pub fn gust(params: &WindParams, steady_speed: Real, t: Real, seed: Real) -> Vec3 {
     let amp = params.gust_intensity * steady_speed;
+    let amp = if amp < MAX_WIND_SPEED {
+        amp
+    } else {
+        MAX_WIND_SPEED
+    };
     if amp == 0.0 {
         return Vec3::zeros();
     }
