@@ -332,3 +332,59 @@ fn different_gust_seeds_give_different_gusts() {
         "seeds 0 and 1 differ by at most {largest} m/s"
     );
 }
+
+#[test]
+fn absurd_weather_source_is_limited_not_overflowed() {
+    // Found by proptest_tick: a source reporting 10³⁰ m/s made the gust amplitude infinite and the
+    // airspeed NaN. The steady wind is now limited to MAX_WIND_SPEED after scale and gradient.
+    use pfc_core::wind::MAX_WIND_SPEED;
+    let p = WindParams {
+        gust_intensity: 0.0,
+        ..Default::default()
+    };
+    let mut src = ConstantWind(Vec3::new(1.0e30, 0.0, 1.0e30));
+    let mut w = WindState::default();
+    let v = w.step(&p, &mut src, Vec3::zeros(), 500.0, 0.0, 0.01);
+    assert_close(v.norm(), MAX_WIND_SPEED, 1e-2, "|wind|");
+    assert_close(v.x, v.z, 1e-3, "direction kept");
+    // Gusts on top stay finite and bounded by the amplitude limit too.
+    let mut w = WindState::default();
+    let huge = WindParams {
+        gust_intensity: 1.0e30,
+        ..Default::default()
+    };
+    let v = w.step(&huge, &mut src, Vec3::zeros(), 500.0, 0.0, 0.01);
+    assert!(v.iter().all(|c| c.is_finite()), "{v:?}");
+    assert!(v.norm() <= 2.0 * MAX_WIND_SPEED * 1.001, "{v:?}");
+    // An ordinary wind is untouched by the limit: 12 m/s at 75 m AGL is 0.75·12 exactly.
+    let mut src = ConstantWind(Vec3::new(12.0, 0.0, 0.0));
+    let mut w = WindState::default();
+    assert_eq!(
+        w.step(&p, &mut src, Vec3::zeros(), 75.0, 0.0, 0.01),
+        Vec3::new(9.0, 0.0, 0.0)
+    );
+}
+
+#[test]
+fn underground_density_is_held_at_the_floor() {
+    // Found by proptest_tick: at y = −1.7·10³⁷ m the linear model gave ρ ≈ 10³³ kg/m³.
+    use pfc_core::atmosphere::{Atmosphere, AtmosphereModel};
+    let linear = Atmosphere::default();
+    assert_close(linear.density(-1000.0), 1.325, 1e-6, "ρ(−1000 m)");
+    assert_eq!(linear.density(-1.7e37), linear.density(-1000.0));
+    assert_close(
+        linear.density(-400.0),
+        1.265,
+        1e-6,
+        "ρ(−400 m), above the floor",
+    );
+    assert_close(linear.density(1000.0), 1.125, 1e-6, "ρ(1000 m)");
+    assert_close(linear.density(20_000.0), 0.1, 1e-7, "the 0.1 kg/m³ floor");
+    let isa = Atmosphere {
+        model: AtmosphereModel::Isa,
+        ..Default::default()
+    };
+    assert_close(isa.density(0.0), 1.225, 1e-6, "ISA sea level");
+    assert_close(isa.density(11_000.0), 0.3639, 1e-3, "ISA tropopause");
+    assert_eq!(isa.density(-1.0e30), isa.density(-1000.0));
+}

@@ -117,8 +117,10 @@ fn idle_rpm_must_be_below_max_rpm() {
 
 #[test]
 fn inertia_must_satisfy_the_triangle_inequality() {
-    let mut def = AircraftDef::default();
-    def.inertia = [1.0, 1.0, 3.0];
+    let mut def = AircraftDef {
+        inertia: [1.0, 1.0, 3.0],
+        ..Default::default()
+    };
     let e = error_of(&def);
     assert_eq!(e.path, "inertia");
     assert!(e.reason.contains("triangle inequality"), "{}", e.reason);
@@ -129,11 +131,15 @@ fn inertia_must_satisfy_the_triangle_inequality() {
 
 #[test]
 fn other_fields_are_checked_too() {
-    let mut def = AircraftDef::default();
-    def.mass = 0.0;
+    let def = AircraftDef {
+        mass: 0.0,
+        ..Default::default()
+    };
     assert_eq!(error_of(&def).to_string(), "mass: must be > 0, got 0.0");
-    let mut def = AircraftDef::default();
-    def.max_control_deflection_deg = 50.0;
+    let def = AircraftDef {
+        max_control_deflection_deg: 50.0,
+        ..Default::default()
+    };
     assert_eq!(
         error_of(&def).to_string(),
         "max_control_deflection_deg: must be in [0.0, 45.0], got 50.0"

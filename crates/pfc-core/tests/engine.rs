@@ -188,8 +188,10 @@ fn propeller_angle_advances_by_rpm_times_6_dt() {
 
 #[test]
 fn tick_thrust_along_the_nose_at_the_centre_of_mass() {
-    let mut def = AircraftDef::default();
-    def.center_of_mass = [0.0, -0.2, 0.5];
+    let def = AircraftDef {
+        center_of_mass: [0.0, -0.2, 0.5],
+        ..Default::default()
+    };
     let a = def.validate().unwrap();
     let mut state = State::new(&a);
     state.engines[0].rpm = 2700.0;

@@ -211,3 +211,57 @@ fn normal_flight_passes_bit_identical() {
     let (_, clamped) = clamp_length(Vec3::new(0.0, 600.0, 0.0), MAX_BODY_SPEED);
     assert!(!clamped);
 }
+
+#[test]
+fn unnormalized_orientation_of_1e30_is_renormalized_not_overflowed() {
+    // Found by proptest_tick: rotating by a finite quaternion of length ~10³⁰ overflowed every
+    // world point to ±∞. The guard now renormalizes it (here: 90° about +Y, scaled by 10³⁰).
+    let h = core::f32::consts::FRAC_1_SQRT_2 * 1.0e30;
+    let huge = Quat::new_unchecked(nalgebra::Quaternion::new(h, 0.0, h, 0.0));
+    let q = pfc_core::guards::guard_orientation(&huge).expect("finite and non-zero");
+    assert_close(q.quaternion().norm(), 1.0, 1e-6, "|q|");
+    let turned = Quat::from_axis_angle(&Vec3::y_axis(), core::f32::consts::FRAC_PI_2);
+    assert!(q.angle_to(&turned) < 1e-5, "same rotation: {q:?}");
+    let mut b = cruising();
+    b.orientation = huge;
+    let (_, out) = tick_after_normal(&b);
+    assert!(out.ran);
+    for i in &out.impulses {
+        assert!(i.point.iter().all(|c| c.is_finite()) && i.impulse.iter().all(|c| c.is_finite()));
+    }
+    // Panel 0 (the right wing, body x = 2.5) is at world −Z after 90° about +Y.
+    common::assert_vec_close(
+        out.impulses[0].point,
+        b.position + Vec3::new(0.0, 0.0, -2.5),
+        1e-4,
+        "wing",
+    );
+    // A unit orientation passes through untouched.
+    let unit = Quat::from_euler_angles(0.1, 0.2, 0.3);
+    assert_eq!(pfc_core::guards::guard_orientation(&unit), Some(unit));
+}
+
+#[test]
+fn zero_quaternion_resets() {
+    let mut b = cruising();
+    b.orientation = Quat::new_unchecked(nalgebra::Quaternion::new(0.0, 0.0, 0.0, 0.0));
+    assert_reset(b, ResetReason::NonFiniteOrientation);
+}
+
+#[test]
+fn huge_finite_angular_velocity_clamps_to_40_not_to_zero() {
+    // |ω|² of 10³⁰ rad/s overflows to ∞, and ω·(40/∞) used to give a zero spin.
+    let w = Vec3::new(1.0e30, 0.0, -1.0e30);
+    let (_, g, r) = guard_body(&Vec3::zeros(), &Quat::identity(), Vec3::zeros(), w);
+    assert!(r.angular_clamped);
+    assert_close(g.norm(), 40.0, 1e-4, "|ω|");
+    assert_close(
+        g.x,
+        40.0 * core::f32::consts::FRAC_1_SQRT_2,
+        1e-4,
+        "direction kept",
+    );
+    let (v, clamped) = clamp_length(Vec3::new(0.0, Real::MAX, 0.0), MAX_AIRSPEED);
+    assert!(clamped);
+    assert_eq!(v, Vec3::new(0.0, 400.0, 0.0));
+}

@@ -41,48 +41,49 @@ pub fn flow_at(alpha: Real, speed: Real) -> Vec3 {
 /// A light aircraft with 7 panels: a mirrored wing, mirrored ailerons outboard, a mirrored
 /// elevator behind the centre of mass and one fin on the centre line (normal to the right).
 pub fn light_aircraft_def() -> AircraftDef {
-    let mut def = AircraftDef::default();
-    def.surfaces = vec![
-        SurfaceDef {
-            name: "wing".into(),
-            position: [2.5, 0.0, 0.0],
-            chord: 1.5,
-            span: 4.0,
-            aspect_ratio_override: 7.3,
-            ..Default::default()
-        },
-        SurfaceDef {
-            name: "aileron".into(),
-            position: [5.0, 0.0, 0.0],
-            chord: 1.5,
-            span: 1.0,
-            flap_fraction: 0.25,
-            aspect_ratio_override: 7.3,
-            control_axis: ControlAxis::Aileron,
-            ..Default::default()
-        },
-        SurfaceDef {
-            name: "elevator".into(),
-            position: [0.9, 0.0, 4.5],
-            chord: 1.0,
-            span: 1.8,
-            flap_fraction: 0.4,
-            control_axis: ControlAxis::Elevator,
-            ..Default::default()
-        },
-        SurfaceDef {
-            name: "fin".into(),
-            position: [0.0, 0.8, 4.6],
-            rotation_deg: [0.0, 0.0, -90.0],
-            mirror: false,
-            chord: 1.2,
-            span: 1.4,
-            flap_fraction: 0.35,
-            control_axis: ControlAxis::Rudder,
-            ..Default::default()
-        },
-    ];
-    def
+    AircraftDef {
+        surfaces: vec![
+            SurfaceDef {
+                name: "wing".into(),
+                position: [2.5, 0.0, 0.0],
+                chord: 1.5,
+                span: 4.0,
+                aspect_ratio_override: 7.3,
+                ..Default::default()
+            },
+            SurfaceDef {
+                name: "aileron".into(),
+                position: [5.0, 0.0, 0.0],
+                chord: 1.5,
+                span: 1.0,
+                flap_fraction: 0.25,
+                aspect_ratio_override: 7.3,
+                control_axis: ControlAxis::Aileron,
+                ..Default::default()
+            },
+            SurfaceDef {
+                name: "elevator".into(),
+                position: [0.9, 0.0, 4.5],
+                chord: 1.0,
+                span: 1.8,
+                flap_fraction: 0.4,
+                control_axis: ControlAxis::Elevator,
+                ..Default::default()
+            },
+            SurfaceDef {
+                name: "fin".into(),
+                position: [0.0, 0.8, 4.6],
+                rotation_deg: [0.0, 0.0, -90.0],
+                mirror: false,
+                chord: 1.2,
+                span: 1.4,
+                flap_fraction: 0.35,
+                control_axis: ControlAxis::Rudder,
+                ..Default::default()
+            },
+        ],
+        ..Default::default()
+    }
 }
 
 /// [`light_aircraft_def`], validated.
