@@ -14,8 +14,8 @@ use std::sync::Arc;
 use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
 use pfc::prelude::{Real, Vec3};
 use pfc::rapier::rapier3d::prelude::{
-    ColliderBuilder, Group, InteractionGroups, InteractionTestMode, MassProperties, RigidBodyBuilder,
-    RigidBodyHandle, Vector,
+    ColliderBuilder, Group, InteractionGroups, InteractionTestMode, MassProperties,
+    RigidBodyBuilder, RigidBodyHandle, Vector,
 };
 use pfc::rapier::world::AIRCRAFT_GROUP;
 use pfc::rapier::{World, presets};
@@ -34,7 +34,8 @@ fn flight_world(n: usize) -> World {
     let mut w = World::default();
     let trainer = Arc::new(presets::trainer());
     for i in 0..n {
-        w.spawn_trimmed(trainer.clone(), grid(i, n), 0.0, CRUISE_MS).unwrap();
+        w.spawn_trimmed(trainer.clone(), grid(i, n), 0.0, CRUISE_MS)
+            .unwrap();
     }
     // Settle the first-tick work (wind read, signal smoothing) out of the measurement.
     w.step();

@@ -27,18 +27,33 @@ fn flying(position: Vec3, seed: Real) -> Spawn {
         .forward_speed(48.0)
         .gust_seed(seed)
         .engine_rpm(2000.0)
-        .controls(ControlInputs { pitch: 0.05, roll: 0.1, yaw: -0.05, throttle: 0.6, flaps: 0.0 })
+        .controls(ControlInputs {
+            pitch: 0.05,
+            roll: 0.1,
+            yaw: -0.05,
+            throttle: 0.6,
+            flaps: 0.0,
+        })
 }
 
 #[test]
 fn two_runs_with_the_same_seed_are_bit_identical() {
     let run = || {
-        let mut w = World::new(WorldConfig { seed: 7, ..Default::default() });
+        let mut w = World::new(WorldConfig {
+            seed: 7,
+            ..Default::default()
+        });
         w.set_weather(windy());
         let trainer = std::sync::Arc::new(presets::trainer());
         let a = w.spawn(trainer.clone(), &flying(Vec3::new(0.0, 400.0, 0.0), 1.0));
         let g = pfc::rapier::world::gear_height(&trainer);
-        let b = w.spawn(trainer, &Spawn::on_runway(g).controls(ControlInputs { throttle: 1.0, ..Default::default() }));
+        let b = w.spawn(
+            trainer,
+            &Spawn::on_runway(g).controls(ControlInputs {
+                throttle: 1.0,
+                ..Default::default()
+            }),
+        );
         for _ in 0..2000 {
             w.step();
         }
@@ -60,7 +75,11 @@ fn an_aircraft_among_seven_others_evolves_exactly_as_alone() {
     let twin = std::sync::Arc::new(presets::load("twin").unwrap());
     // Three before it, four after it: far apart, in flight, different types and controls.
     for k in 0..3 {
-        let p = Vec3::new(2000.0 * (k as Real + 1.0), 500.0 + 50.0 * k as Real, -1000.0);
+        let p = Vec3::new(
+            2000.0 * (k as Real + 1.0),
+            500.0 + 50.0 * k as Real,
+            -1000.0,
+        );
         crowd.spawn(twin.clone(), &flying(p, k as Real));
     }
     let c = crowd.spawn(trainer.clone(), &flying(here, 0.7));
@@ -87,7 +106,10 @@ fn a_restored_snapshot_replays_bit_identically_through_ground_contact() {
     // Dropped from 0.5 m above its gear, full throttle: bounces, settles, rolls.
     let id = w.spawn(
         trainer,
-        &Spawn::on_runway(g + 0.5).controls(ControlInputs { throttle: 1.0, ..Default::default() }),
+        &Spawn::on_runway(g + 0.5).controls(ControlInputs {
+            throttle: 1.0,
+            ..Default::default()
+        }),
     );
     for _ in 0..30 {
         w.step();
@@ -98,12 +120,21 @@ fn a_restored_snapshot_replays_bit_identically_through_ground_contact() {
         w.step();
         trace.push(bits(&w, id));
     }
-    assert!(w.narrow_phase.contact_pairs().any(|p| p.has_any_active_contact()), "no ground contact");
+    assert!(
+        w.narrow_phase
+            .contact_pairs()
+            .any(|p| p.has_any_active_contact()),
+        "no ground contact"
+    );
     w.restore(&snap);
     assert_eq!(w.steps(), snap.steps());
     for (k, expected) in trace.iter().enumerate() {
         w.step();
-        assert_eq!(&bits(&w, id), expected, "diverged at step {k} after restore");
+        assert_eq!(
+            &bits(&w, id),
+            expected,
+            "diverged at step {k} after restore"
+        );
     }
 }
 
@@ -115,12 +146,22 @@ fn a_restored_snapshot_replays_bit_identically_through_ground_contact() {
 #[test]
 fn golden_digest_after_ten_thousand_steps() {
     let run = || {
-        let mut w = World::new(WorldConfig { seed: 42, ..Default::default() });
+        let mut w = World::new(WorldConfig {
+            seed: 42,
+            ..Default::default()
+        });
         w.set_weather(windy());
         let trainer = std::sync::Arc::new(presets::trainer());
         let g = pfc::rapier::world::gear_height(&trainer);
         w.spawn(trainer.clone(), &flying(Vec3::new(0.0, 400.0, 0.0), 0.3));
-        w.spawn(trainer, &Spawn::on_runway(g).controls(ControlInputs { throttle: 1.0, pitch: 0.2, ..Default::default() }));
+        w.spawn(
+            trainer,
+            &Spawn::on_runway(g).controls(ControlInputs {
+                throttle: 1.0,
+                pitch: 0.2,
+                ..Default::default()
+            }),
+        );
         for _ in 0..10_000 {
             w.step();
         }

@@ -32,6 +32,7 @@ pub struct WorldSnapshot {
     time: f64,
     steps: u64,
     accumulator: f32,
+    synced_colliders: usize,
 }
 
 impl WorldSnapshot {
@@ -51,6 +52,7 @@ impl WorldSnapshot {
             time: w.time,
             steps: w.steps,
             accumulator: w.accumulator,
+            synced_colliders: w.synced_colliders,
         }
     }
 
@@ -69,6 +71,7 @@ impl WorldSnapshot {
         w.time = self.time;
         w.steps = self.steps;
         w.accumulator = self.accumulator;
+        w.synced_colliders = self.synced_colliders;
     }
 
     /// Simulation time of the snapshot, s.

@@ -326,6 +326,9 @@ pub struct World {
     pub(crate) accumulator: Real,
     ground: Option<ColliderHandle>,
     agl_buffer: Vec<Real>,
+    /// `colliders.len()` after the last rapier step: while it differs, the broad phase does not yet
+    /// know every collider and the AGL rays test the colliders one by one.
+    pub(crate) synced_colliders: usize,
 }
 
 impl Default for World {
@@ -362,6 +365,7 @@ impl World {
             accumulator: 0.0,
             ground: None,
             agl_buffer: Vec::new(),
+            synced_colliders: usize::MAX,
         };
         if world.config.ground == Ground::Runway {
             let g = ColliderBuilder::cuboid(
@@ -657,6 +661,7 @@ impl World {
             &self.colliders,
             None,
             point,
+            self.synced_colliders == self.colliders.len(),
         )
     }
 
@@ -705,6 +710,7 @@ impl World {
                 &(),
                 &(),
             );
+            self.synced_colliders = self.colliders.len();
             self.time += f64::from(h);
         }
         self.steps += 1;
@@ -712,6 +718,7 @@ impl World {
 
     fn apply_flight_models(&mut self, h: Real) {
         self.agl_buffer.clear();
+        let synced = self.synced_colliders == self.colliders.len();
         for s in self.slots.iter().flatten() {
             let handle = s.flight.handle();
             let agl = match self.bodies.get(handle) {
@@ -722,6 +729,7 @@ impl World {
                     &self.colliders,
                     Some(handle),
                     convert::to_core_vec(b.translation()),
+                    synced,
                 ),
                 None => MAX_AGL_M,
             };
@@ -834,7 +842,9 @@ impl World {
     }
 }
 
-/// The AGL ray: straight down from `from`, scene colliders only.
+/// The AGL ray: straight down from `from`, scene colliders only. With `synced` false (colliders
+/// were added or removed since the last rapier step, so the broad phase does not know them yet) it
+/// tests every collider instead of walking the broad phase.
 fn cast_agl(
     broad_phase: &BroadPhaseBvh,
     narrow_phase: &NarrowPhase,
@@ -842,6 +852,7 @@ fn cast_agl(
     colliders: &ColliderSet,
     exclude: Option<RigidBodyHandle>,
     from: Vec3,
+    synced: bool,
 ) -> Real {
     if !math::is_finite_vec(&from) {
         return MAX_AGL_M;
@@ -855,9 +866,16 @@ fn cast_agl(
         exclude_rigid_body: exclude,
         ..Default::default()
     };
+    let ray = Ray::new(convert::to_rapier_vec(from), Vector::new(0.0, -1.0, 0.0));
+    if !synced {
+        return colliders
+            .iter_enabled()
+            .filter(|(h, c)| filter.test(bodies, *h, c))
+            .filter_map(|(_, c)| c.shape().cast_ray(c.position(), &ray, MAX_AGL_M, true))
+            .fold(MAX_AGL_M, Real::min);
+    }
     let qp =
         broad_phase.as_query_pipeline(narrow_phase.query_dispatcher(), bodies, colliders, filter);
-    let ray = Ray::new(convert::to_rapier_vec(from), Vector::new(0.0, -1.0, 0.0));
     match qp.cast_ray(&ray, MAX_AGL_M, true) {
         Some((_, toi)) => toi,
         None => MAX_AGL_M,

@@ -1,0 +1,75 @@
+//! The trainer on the runway: it sits on its gear, and takes off at full throttle.
+
+use pfc::prelude::*;
+use pfc::rapier::pilot::{MissionConfig, Phase, ScriptedFlight};
+use pfc::rapier::world::gear_height;
+use pfc::rapier::{Spawn, World, presets};
+
+const HZ: usize = 120;
+
+#[test]
+fn the_trainer_rests_on_its_gear() {
+    let trainer = presets::trainer();
+    let g = gear_height(&trainer);
+    let mut w = World::default();
+    let id = w.spawn(trainer, &Spawn::on_runway(g + 0.2));
+    for _ in 0..3 * HZ {
+        w.step();
+    }
+    let b = w.body_state(id).unwrap();
+    assert!(
+        (b.position.y - g).abs() < 0.05,
+        "origin at {} m, gear height {g} m",
+        b.position.y
+    );
+    assert!(
+        b.linear_velocity.norm() < 0.05,
+        "still moving: {:?}",
+        b.linear_velocity
+    );
+    let s = w.signals(id).unwrap();
+    assert!(
+        s.pitch_deg.abs() < 1.0 && s.bank_deg.abs() < 1.0,
+        "pitch {} bank {}",
+        s.pitch_deg,
+        s.bank_deg
+    );
+    assert!((w.agl(id).unwrap() - g).abs() < 0.05);
+}
+
+#[test]
+fn from_rest_at_full_throttle_it_leaves_the_runway_within_150_to_600_m_and_climbs() {
+    let trainer = presets::trainer();
+    let g = gear_height(&trainer);
+    let mut w = World::default();
+    let id = w.spawn(trainer, &Spawn::on_runway(g));
+    let mut pilot = ScriptedFlight::new(MissionConfig::default());
+    let dt = w.dt();
+    let mut liftoff = None;
+    for k in 0..150 * HZ {
+        let c = pilot.update(w.signals(id).unwrap(), dt);
+        w.set_controls(id, c).unwrap();
+        w.step();
+        let b = w.body_state(id).unwrap();
+        if liftoff.is_none() && w.agl(id).unwrap() > g + 0.5 {
+            liftoff = Some((k, -b.position.z, w.signals(id).unwrap().airspeed_kmh));
+        }
+        if pilot.phase() == Phase::Turn {
+            break;
+        }
+    }
+    let (k, roll, kmh) = liftoff.expect("never left the ground");
+    println!(
+        "takeoff: ground roll {roll:.0} m, lift-off at {kmh:.0} km/h after {:.1} s",
+        k as Real / HZ as Real
+    );
+    assert!((150.0..=600.0).contains(&roll), "ground roll {roll} m");
+    let s = w.signals(id).unwrap();
+    assert!(s.altitude_m > 250.0, "reached only {} m", s.altitude_m);
+    let b = w.body_state(id).unwrap();
+    assert!(
+        b.position.x.abs() < 100.0,
+        "drifted {} m off the centre line",
+        b.position.x
+    );
+}
