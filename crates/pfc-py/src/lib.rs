@@ -1,1 +1,67 @@
+//! # pfc-py: the Python bindings of pfc
+//!
+//! This crate is the native module `pfc._pfc` of the `pfc` wheel. It is private: the public
+//! package `python/pfc/__init__.py` re-exports it with an explicit `__all__`, and the hand-written
+//! stub `python/pfc/_pfc.pyi` documents every name (checked by `mypy.stubtest`). The user guide is
+//! `docs/python.md`.
+//!
+//! The binding is thin: one file per concept, each a translation between Python values and the
+//! Rust API of `pfc-core` and `pfc-rapier`.
+//!
+//! | file | Python names |
+//! |---|---|
+//! | [`error`] | `PfcError` and its subclasses, mapped from the Rust errors in one `match` |
+//! | [`definition`] | the `aircraft` argument (preset, TOML path, dict); `aircraft_definition`, `presets` |
+//! | [`wind`] | the `wind` argument (vector, callable, object); `wind_from` |
+//! | [`signals`] | signal names and units; `SIGNAL_UNITS` |
+//! | [`aero`] | `surface_coefficients` (the core's `aero::coefficients`) |
+//! | [`arrays`] | vectors, quaternions `(x, y, z, w)` and `[N, k]` arrays in and out |
+//! | [`flight`] | what `Sim` and `Fleet` share: spawning, trim, teleports, gust seeds |
+//! | [`sim`] | `Sim` |
+//! | [`fleet`] | `Fleet`, `OBSERVATION_COLUMNS`, `CONTROL_COLUMNS` |
+//! | [`snapshot`] | `Snapshot` |
+//! | [`pilot`] | `Pilot`, pfc-rapier's scripted mission |
+//!
+//! Build it with `pip install .` (or `maturin develop`) at the repository root. No Rust panic
+//! reaches Python: each entry point runs under [`error::guard`], which turns a panic into
+//! `pfc.InternalError`.
 
+pub mod aero;
+pub mod arrays;
+pub mod definition;
+pub mod error;
+pub mod fleet;
+pub mod flight;
+pub mod pilot;
+pub mod signals;
+pub mod sim;
+pub mod snapshot;
+pub mod wind;
+
+use pyo3::prelude::*;
+
+/// The native module `pfc._pfc`.
+#[pymodule]
+fn _pfc(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    error::register(m)?;
+    m.add_class::<sim::Sim>()?;
+    m.add_class::<fleet::Fleet>()?;
+    m.add_class::<snapshot::Snapshot>()?;
+    m.add_class::<pilot::Pilot>()?;
+    m.add_function(wrap_pyfunction!(definition::aircraft_definition, m)?)?;
+    m.add_function(wrap_pyfunction!(definition::presets, m)?)?;
+    m.add_function(wrap_pyfunction!(aero::surface_coefficients, m)?)?;
+    m.add_function(wrap_pyfunction!(wind::wind_from, m)?)?;
+    m.add_function(wrap_pyfunction!(flight::attitude_quat, m)?)?;
+    m.add(
+        "OBSERVATION_COLUMNS",
+        pyo3::types::PyTuple::new(m.py(), fleet::OBSERVATION_COLUMNS)?,
+    )?;
+    m.add(
+        "CONTROL_COLUMNS",
+        pyo3::types::PyTuple::new(m.py(), fleet::CONTROL_COLUMNS)?,
+    )?;
+    m.add("SIGNAL_UNITS", signals::units_table(m.py())?)?;
+    m.add("__version__", env!("CARGO_PKG_VERSION"))?;
+    Ok(())
+}

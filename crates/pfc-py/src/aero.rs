@@ -1,0 +1,130 @@
+//! `pfc.surface_coefficients`: one surface's Cl, Cd and Cm over a range of angles of attack, from
+//! the core's `aero::coefficients` (both lift models).
+
+use numpy::{PyArray1, PyReadonlyArray1};
+use pfc_core::aero::{self, LiftModel};
+use pfc_core::math;
+use pyo3::prelude::*;
+use pyo3::types::PyString;
+
+use crate::definition;
+use crate::error::{Error, Result, guard};
+
+/// The lift model named by a `model` argument.
+pub fn lift_model(name: &str) -> Result<LiftModel> {
+    match name {
+        "spec" => Ok(LiftModel::Spec),
+        "khan_nahon" => Ok(LiftModel::KhanNahon),
+        other => Err(Error::argument(
+            "model",
+            format!("expected 'spec', 'khan_nahon' or None, got '{other}'"),
+        )),
+    }
+}
+
+/// Find a surface by name or definition index.
+fn surface_index(
+    def: &pfc_core::aircraft::AircraftDef,
+    surface: &Bound<'_, PyAny>,
+) -> Result<usize> {
+    let names = || {
+        def.surfaces
+            .iter()
+            .map(|s| format!("'{}'", s.name))
+            .collect::<Vec<_>>()
+            .join(", ")
+    };
+    if let Ok(s) = surface.cast::<PyString>() {
+        let s = s.to_string();
+        return def
+            .surfaces
+            .iter()
+            .position(|x| x.name == s)
+            .ok_or_else(|| {
+                Error::argument(
+                    "surface",
+                    format!("no surface named '{s}'; the surfaces are: {}", names()),
+                )
+            });
+    }
+    if let Ok(i) = surface.extract::<i64>() {
+        let n = def.surfaces.len() as i64;
+        let j = if i < 0 { i + n } else { i };
+        if (0..n).contains(&j) {
+            return Ok(j as usize);
+        }
+        return Err(Error::argument(
+            "surface",
+            format!("index {i} out of range: the aircraft has {n} surfaces"),
+        ));
+    }
+    Err(Error::argument(
+        "surface",
+        "expected a surface name or index".to_string(),
+    ))
+}
+
+/// `surface_coefficients(aircraft, surface, alpha_deg, *, model=None, deflection_deg=0.0)`.
+///
+/// Returns `(cl, cd, cm)`, three float64 arrays the shape of `alpha_deg`. `model=None` uses the
+/// surface's own lift model; `"spec"` or `"khan_nahon"` overrides it.
+#[pyfunction]
+#[pyo3(signature = (aircraft, surface, alpha_deg, *, model=None, deflection_deg=0.0))]
+#[allow(clippy::type_complexity)]
+pub fn surface_coefficients<'py>(
+    py: Python<'py>,
+    aircraft: &Bound<'py, PyAny>,
+    surface: &Bound<'py, PyAny>,
+    alpha_deg: &Bound<'py, PyAny>,
+    model: Option<&str>,
+    deflection_deg: f64,
+) -> PyResult<(
+    Bound<'py, PyArray1<f64>>,
+    Bound<'py, PyArray1<f64>>,
+    Bound<'py, PyArray1<f64>>,
+)> {
+    let np = py.import("numpy")?;
+    let alpha = np
+        .call_method1("asarray", (alpha_deg, "float64"))?
+        .call_method1("reshape", (-1,))?;
+    let alpha: PyReadonlyArray1<'py, f64> = alpha.extract()?;
+    let alpha = alpha.as_slice()?.to_vec();
+    let (cl, cd, cm) = guard(|| {
+        if !deflection_deg.is_finite() {
+            return Err(Error::argument(
+                "deflection_deg",
+                format!("must be finite, got {deflection_deg}"),
+            ));
+        }
+        if let Some(bad) = alpha.iter().find(|a| !a.is_finite()) {
+            return Err(Error::argument(
+                "alpha_deg",
+                format!("must be finite, got {bad}"),
+            ));
+        }
+        let (def, _) = definition::aircraft(aircraft)?;
+        let i = surface_index(&def, surface)?;
+        let mut p = def.surfaces[i].aero_params();
+        if let Some(m) = model {
+            p.model = lift_model(m)?;
+        }
+        let delta = math::rad(deflection_deg as f32);
+        let mut out = (
+            Vec::with_capacity(alpha.len()),
+            Vec::with_capacity(alpha.len()),
+            Vec::with_capacity(alpha.len()),
+        );
+        for a in &alpha {
+            let c = aero::coefficients(&p, math::rad(*a as f32), delta);
+            out.0.push(c.cl as f64);
+            out.1.push(c.cd as f64);
+            out.2.push(c.cm as f64);
+        }
+        Ok(out)
+    })?;
+    Ok((
+        PyArray1::from_vec(py, cl),
+        PyArray1::from_vec(py, cd),
+        PyArray1::from_vec(py, cm),
+    ))
+}

@@ -1,0 +1,190 @@
+//! Python values in, numpy arrays out: vectors, quaternions and `[N, k]` arrays, each checked and
+//! named in its errors (`position: expected 3 finite floats, got 2`).
+//!
+//! Quaternions are `(x, y, z, w)`, scalar last, everywhere in the Python API (the order of
+//! scipy's `Rotation.as_quat()` and of rapier/glam).
+
+use numpy::{PyArray1, PyArray2, PyArrayMethods, PyUntypedArrayMethods};
+use pfc_core::math::{Quat, Real, Vec3};
+use pyo3::prelude::*;
+
+use crate::error::{Error, Result};
+
+/// A finite float argument as the core's scalar.
+pub fn finite(name: &str, v: f64) -> Result<Real> {
+    if v.is_finite() {
+        Ok(v as Real)
+    } else {
+        Err(Error::argument(name, format!("must be finite, got {v}")))
+    }
+}
+
+/// A Python sequence or array of exactly `N` finite floats.
+pub fn floats<const N: usize>(name: &str, obj: &Bound<'_, PyAny>) -> Result<[f64; N]> {
+    let np = obj.py().import("numpy").map_err(internal)?;
+    let arr = np.call_method1("asarray", (obj, "float64")).map_err(|_| {
+        Error::argument(
+            name,
+            format!("expected {N} finite floats, got {}", describe(obj)),
+        )
+    })?;
+    let arr = arr
+        .cast_into::<numpy::PyArrayDyn<f64>>()
+        .map_err(|_| Error::argument(name, format!("expected {N} finite floats")))?;
+    let shape = arr.shape().to_vec();
+    if shape != [N] {
+        return Err(Error::shape(
+            name,
+            format!("{N} floats (shape ({N},))"),
+            format!("shape {}", shape_str(&shape)),
+        ));
+    }
+    let ro = arr.readonly();
+    let view = ro.as_array();
+    let mut out = [0.0; N];
+    for (i, v) in view.iter().enumerate() {
+        if !v.is_finite() {
+            return Err(Error::argument(
+                format!("{name}[{i}]"),
+                format!("must be finite, got {v}"),
+            ));
+        }
+        out[i] = *v;
+    }
+    Ok(out)
+}
+
+/// A 3-vector argument (m, m/s or rad/s, world frame).
+pub fn vec3(name: &str, obj: &Bound<'_, PyAny>) -> Result<Vec3> {
+    let [x, y, z] = floats::<3>(name, obj)?;
+    Ok(Vec3::new(x as Real, y as Real, z as Real))
+}
+
+/// Shortest length of a quaternion that we normalize rather than reject.
+const MIN_QUAT_NORM: f64 = 1.0e-6;
+
+/// A quaternion argument `(x, y, z, w)`, normalized.
+pub fn quat(name: &str, obj: &Bound<'_, PyAny>) -> Result<Quat> {
+    let q = floats::<4>(name, obj)?;
+    quat_from(name, q)
+}
+
+/// A unit quaternion from `(x, y, z, w)`.
+pub fn quat_from(name: &str, [x, y, z, w]: [f64; 4]) -> Result<Quat> {
+    let norm = (x * x + y * y + z * z + w * w).sqrt();
+    if norm < MIN_QUAT_NORM {
+        return Err(Error::argument(
+            name,
+            format!("a quaternion (x, y, z, w) must not be zero, got norm {norm}"),
+        ));
+    }
+    Ok(Quat::new_normalize(nalgebra::Quaternion::new(
+        w as Real, x as Real, y as Real, z as Real,
+    )))
+}
+
+/// `(x, y, z, w)` of a quaternion.
+pub fn quat_xyzw(q: &Quat) -> [Real; 4] {
+    let c = q.quaternion().coords; // nalgebra stores (i, j, k, w)
+    [c.x, c.y, c.z, c.w]
+}
+
+/// A float64 numpy array of a vector.
+pub fn array<'py, const N: usize>(py: Python<'py>, v: [Real; N]) -> Bound<'py, PyArray1<f64>> {
+    PyArray1::from_iter(py, v.iter().map(|x| *x as f64))
+}
+
+/// A float64 numpy array of a 3-vector.
+pub fn array3<'py>(py: Python<'py>, v: &Vec3) -> Bound<'py, PyArray1<f64>> {
+    array(py, [v.x, v.y, v.z])
+}
+
+/// A `[n, k]` float array argument, converted to float32 (any real dtype is accepted).
+pub fn rows<'py>(name: &str, obj: &Bound<'py, PyAny>, n: usize, k: usize) -> Result<Vec<f32>> {
+    let np = obj.py().import("numpy").map_err(internal)?;
+    let arr = np.call_method1("asarray", (obj, "float32")).map_err(|_| {
+        Error::shape(
+            name,
+            format!("a float array of shape ({n}, {k})"),
+            describe(obj),
+        )
+    })?;
+    let arr = arr.cast_into::<numpy::PyArrayDyn<f32>>().map_err(|_| {
+        Error::shape(
+            name,
+            format!("a float array of shape ({n}, {k})"),
+            "another object",
+        )
+    })?;
+    let shape = arr.shape().to_vec();
+    if shape != [n, k] {
+        return Err(Error::shape(
+            name,
+            format!("a float array of shape ({n}, {k})"),
+            format!("shape {}", shape_str(&shape)),
+        ));
+    }
+    let ro = arr.readonly();
+    let out: Vec<f32> = ro.as_array().iter().copied().collect();
+    check_finite(name, &out, k)?;
+    Ok(out)
+}
+
+/// Every value finite; the error names the row and column.
+pub fn check_finite(name: &str, values: &[f32], k: usize) -> Result<()> {
+    match values.iter().position(|v| !v.is_finite()) {
+        None => Ok(()),
+        Some(i) => Err(Error::argument(
+            format!("{name}[{}, {}]", i / k, i % k),
+            format!("must be finite, got {}", values[i]),
+        )),
+    }
+}
+
+/// `(1024, 5)`.
+pub fn shape_str(shape: &[usize]) -> String {
+    match shape {
+        [a] => format!("({a},)"),
+        _ => format!(
+            "({})",
+            shape
+                .iter()
+                .map(|s| s.to_string())
+                .collect::<Vec<_>>()
+                .join(", ")
+        ),
+    }
+}
+
+/// `float64 (1024, 4)` for an array, the type name otherwise.
+pub fn describe(obj: &Bound<'_, PyAny>) -> String {
+    if let (Ok(dtype), Ok(shape)) = (obj.getattr("dtype"), obj.getattr("shape")) {
+        let shape: Vec<usize> = shape.extract().unwrap_or_default();
+        return format!("{dtype} {}", shape_str(&shape));
+    }
+    if let Ok(n) = obj.len() {
+        return format!(
+            "a {} of length {n}",
+            obj.get_type()
+                .name()
+                .map(|s| s.to_string())
+                .unwrap_or_default()
+        );
+    }
+    obj.get_type()
+        .name()
+        .map(|s| s.to_string())
+        .unwrap_or_else(|_| "an object".into())
+}
+
+/// A float32 `[n, k]` array of zeros.
+pub fn zeros2<'py>(py: Python<'py>, n: usize, k: usize) -> Bound<'py, PyArray2<f32>> {
+    PyArray2::zeros(py, [n, k], false)
+}
+
+/// Wrap an unexpected Python failure (e.g. numpy missing) as an internal error.
+pub fn internal(e: PyErr) -> Error {
+    Error::Internal {
+        reason: e.to_string(),
+    }
+}

@@ -1,0 +1,705 @@
+//! `pfc.Fleet`: N aircraft of one type stepped per call, in parallel, for reinforcement learning.
+//!
+//! The aircraft are split into contiguous chunks, one rapier world per chunk; `step` releases the
+//! interpreter and steps the worlds on rayon's threads. Aircraft never collide with each other (a
+//! pfc-rapier rule), so an aircraft flies exactly as it would alone: aircraft `i` of
+//! `Fleet(seed=s)` is bit-identical to the single aircraft of `Sim(seed=s + i)` started in the same
+//! state (see [`crate::flight`] for the gust seeds).
+//!
+//! Arrays (all float32, preallocated once, filled in place by every call, never copied):
+//!
+//! | attribute | shape | contents |
+//! |---|---|---|
+//! | `controls` | [N, 5] | pitch, roll, yaw, throttle, flaps: the commands in force (writable) |
+//! | `observations` | [N, 13] | `OBSERVATION_COLUMNS`: position, velocity, attitude (x, y, z, w), angular velocity |
+//! | `signal_array` | [N, S] | every signal, in the order of `signal_columns` |
+//! | `signals` | dict of [N] | name → a column view of `signal_array` |
+//!
+//! `observations`, `signal_array` and the `signals` views are read-only views of buffers only the
+//! Fleet writes; copy them to keep a step's values.
+
+use std::sync::Arc;
+use std::sync::atomic::{AtomicU64, Ordering};
+
+use numpy::{PyArray2, PyArrayMethods, PyUntypedArrayMethods};
+use pfc_core::aircraft::Aircraft;
+use pfc_core::controls::ControlInputs;
+use pfc_core::math::{Real, Vec3};
+use pfc_core::model::{Inputs, State};
+use pfc_core::wind::ConstantWind;
+use pfc_rapier::world::{AircraftId, Spawn, World};
+use pyo3::prelude::*;
+use pyo3::types::{PyDict, PySlice, PyTuple};
+use rayon::prelude::*;
+
+use crate::arrays;
+use crate::definition;
+use crate::error::{Error, Result, guard, guard_py};
+use crate::flight::{self, Locked};
+use crate::signals;
+use crate::snapshot::Snapshot;
+use crate::wind::{self, WindArg};
+
+/// The observation columns, in order.
+pub const OBSERVATION_COLUMNS: [&str; 13] = [
+    "x", "y", "z", "vx", "vy", "vz", "qx", "qy", "qz", "qw", "wx", "wy", "wz",
+];
+/// Columns of `controls`.
+pub const CONTROL_COLUMNS: [&str; 5] = ["pitch", "roll", "yaw", "throttle", "flaps"];
+/// Observation columns per aircraft.
+const OBS: usize = OBSERVATION_COLUMNS.len();
+/// Control columns per aircraft.
+const CTRL: usize = CONTROL_COLUMNS.len();
+/// Distance between neighbouring aircraft of the starting grid, m: far enough apart that their
+/// bounding boxes never overlap, which keeps rapier's broad phase cheap.
+pub const GRID_SPACING_M: Real = 50.0;
+
+static NEXT_UID: AtomicU64 = AtomicU64::new(1 << 32);
+
+/// Where aircraft `i` of `n` starts, relative to the runway threshold: a square grid on the
+/// ground, columns along X centred on the runway, rows down the runway (−Z), [`GRID_SPACING_M`]
+/// apart.
+pub fn grid_offset(i: usize, n: usize) -> Vec3 {
+    let side = (n as f64).sqrt().ceil().max(1.0) as usize;
+    let (col, row) = (i % side, i / side);
+    Vec3::new(
+        (col as Real - (side - 1) as Real / 2.0) * GRID_SPACING_M,
+        0.0,
+        -(row as Real) * GRID_SPACING_M,
+    )
+}
+
+/// One world and the aircraft it holds: fleet indices `first .. first + count`, world ids
+/// `0 .. count`.
+struct Chunk {
+    world: World,
+    first: usize,
+    count: usize,
+}
+
+impl Chunk {
+    fn ids(&self) -> impl Iterator<Item = (usize, AircraftId)> + use<> {
+        (0..self.count).map(|j| (j, AircraftId(j as u32)))
+    }
+
+    /// Apply this chunk's rows of `controls`, step `n` times, write its rows of `obs` and `sig`.
+    fn run(&mut self, controls: &[f32], obs: &mut [f32], sig: &mut [f32], n: u64) {
+        for (j, id) in self.ids() {
+            let c = &controls[j * CTRL..(j + 1) * CTRL];
+            let inputs = ControlInputs {
+                pitch: c[0],
+                roll: c[1],
+                yaw: c[2],
+                throttle: c[3],
+                flaps: c[4],
+            };
+            // The ids are the world's own, so this cannot fail.
+            let _ = self.world.set_controls(id, inputs);
+        }
+        for _ in 0..n {
+            self.world.step();
+        }
+        self.write(obs, sig);
+    }
+
+    /// Write this chunk's rows of `obs` and `sig`.
+    fn write(&self, obs: &mut [f32], sig: &mut [f32]) {
+        let s_cols = sig.len() / self.count.max(1);
+        for (j, id) in self.ids() {
+            if let Ok(b) = self.world.body_state(id) {
+                let q = arrays::quat_xyzw(&b.orientation);
+                let (p, v, w) = (b.position, b.linear_velocity, b.angular_velocity);
+                obs[j * OBS..(j + 1) * OBS].copy_from_slice(&[
+                    p.x, p.y, p.z, v.x, v.y, v.z, q[0], q[1], q[2], q[3], w.x, w.y, w.z,
+                ]);
+            }
+            if let Ok(s) = self.world.signals(id) {
+                signals::fill_row(s, &mut sig[j * s_cols..(j + 1) * s_cols]);
+            }
+        }
+    }
+}
+
+/// N aircraft of one type, stepped together.
+#[pyclass(module = "pfc._pfc")]
+pub struct Fleet {
+    chunks: Locked<Vec<Chunk>>,
+    aircraft: Arc<Aircraft>,
+    n: usize,
+    dt: Real,
+    seed: u64,
+    wind: Vec3,
+    threads: usize,
+    pool: Option<Arc<rayon::ThreadPool>>,
+    uid: u64,
+    controls: Py<PyArray2<f32>>,
+    obs_buf: Py<PyArray2<f32>>,
+    sig_buf: Py<PyArray2<f32>>,
+    observations: Py<PyAny>,
+    signal_array: Py<PyAny>,
+    signals: Py<PyDict>,
+    signal_columns: Vec<String>,
+}
+
+/// A read-only view of `a`.
+fn read_only_view<'py>(a: &Bound<'py, PyArray2<f32>>) -> PyResult<Bound<'py, PyAny>> {
+    let v = a.call_method0("view")?;
+    v.getattr("flags")?.setattr("writeable", false)?;
+    Ok(v)
+}
+
+impl Fleet {
+    fn spawn(&self, i: usize) -> Spawn {
+        flight::spawn_on_ground(&self.aircraft, grid_offset(i, self.n))
+            .gust_seed(flight::fleet_gust_seed(self.seed, i))
+    }
+
+    /// Fresh worlds with every aircraft at its start.
+    fn build(&self) -> Vec<Chunk> {
+        let worlds = self.threads.clamp(1, self.n.max(1));
+        let (base, extra) = (self.n / worlds, self.n % worlds);
+        let mut chunks = Vec::with_capacity(worlds);
+        let mut first = 0;
+        for k in 0..worlds {
+            let count = base + usize::from(k < extra);
+            let mut world = flight::new_world(self.dt, self.seed);
+            world.set_weather(Box::new(ConstantWind(self.wind)));
+            for i in first..first + count {
+                world.spawn(self.aircraft.clone(), &self.spawn(i));
+            }
+            chunks.push(Chunk {
+                world,
+                first,
+                count,
+            });
+            first += count;
+        }
+        chunks
+    }
+
+    /// The chunk and world id of fleet index `i`.
+    fn locate(chunks: &mut [Chunk], i: usize) -> Option<(&mut World, AircraftId)> {
+        let c = chunks
+            .iter_mut()
+            .find(|c| (c.first..c.first + c.count).contains(&i))?;
+        let id = AircraftId((i - c.first) as u32);
+        Some((&mut c.world, id))
+    }
+
+    /// Refill `observations` and `signals` from the worlds (outside `step`).
+    fn refresh(&mut self, py: Python<'_>) -> PyResult<()> {
+        let obs = self.obs_buf.bind(py);
+        let sig = self.sig_buf.bind(py);
+        let mut obs_rw = obs.readwrite();
+        let mut sig_rw = sig.readwrite();
+        let o = obs_rw.as_slice_mut()?;
+        let s = sig_rw.as_slice_mut()?;
+        let s_cols = self.signal_columns.len();
+        for c in self.chunks.get_mut().iter() {
+            c.write(
+                &mut o[c.first * OBS..(c.first + c.count) * OBS],
+                &mut s[c.first * s_cols..(c.first + c.count) * s_cols],
+            );
+        }
+        Ok(())
+    }
+
+    /// Copy a `controls` argument into the controls array, after checking it.
+    fn load_controls(&self, py: Python<'_>, controls: &Bound<'_, PyAny>) -> Result<()> {
+        let mine = self.controls.bind(py);
+        if controls.is(mine) {
+            return Ok(());
+        }
+        let expected = format!("float32 array of shape ({}, {CTRL})", self.n);
+        let arr = controls
+            .cast::<PyArray2<f32>>()
+            .map_err(|_| Error::shape("controls", expected.clone(), arrays::describe(controls)))?;
+        if arr.shape() != [self.n, CTRL] {
+            return Err(Error::shape(
+                "controls",
+                expected,
+                format!("float32 {}", arrays::shape_str(arr.shape())),
+            ));
+        }
+        let src = arr.readonly();
+        let mut dst = mine.readwrite();
+        dst.as_array_mut().assign(&src.as_array());
+        Ok(())
+    }
+
+    /// The controls array as a slice, checked finite.
+    fn check_controls(&self, py: Python<'_>) -> Result<Vec<f32>> {
+        let c = self.controls.bind(py).readonly();
+        let v: Vec<f32> = match c.as_slice() {
+            Ok(s) => s.to_vec(),
+            Err(_) => c.as_array().iter().copied().collect(),
+        };
+        arrays::check_finite("controls", &v, CTRL)?;
+        Ok(v)
+    }
+
+    /// Fleet indices from an `indices` argument (all when `None`).
+    fn indices(&self, indices: Option<&Bound<'_, PyAny>>) -> Result<Vec<usize>> {
+        let Some(obj) = indices else {
+            return Ok((0..self.n).collect());
+        };
+        let list: Vec<i64> = obj
+            .py()
+            .import("numpy")
+            .and_then(|np| np.call_method1("asarray", (obj,)))
+            .and_then(|a| a.call_method1("reshape", (-1,)))
+            .and_then(|a| a.call_method0("tolist"))
+            .and_then(|l| l.extract())
+            .map_err(|_| Error::argument("indices", "expected a sequence of integers"))?;
+        list.into_iter()
+            .map(|i| {
+                if i >= 0 && (i as usize) < self.n {
+                    Ok(i as usize)
+                } else {
+                    Err(Error::AircraftIndex {
+                        index: i,
+                        count: Some(self.n),
+                    })
+                }
+            })
+            .collect()
+    }
+
+    fn run_parallel(&mut self, controls: &[f32], obs: &mut [f32], sig: &mut [f32], n: u64) {
+        let s_cols = self.signal_columns.len();
+        let chunks = self.chunks.get_mut();
+        let mut work: Vec<(&mut Chunk, &[f32], &mut [f32], &mut [f32])> = Vec::new();
+        let (mut c_rest, mut o_rest, mut s_rest) = (controls, obs, sig);
+        for chunk in chunks.iter_mut() {
+            let k = chunk.count;
+            let (c, cr) = c_rest.split_at(k * CTRL);
+            let (o, or) = o_rest.split_at_mut(k * OBS);
+            let (s, sr) = s_rest.split_at_mut(k * s_cols);
+            (c_rest, o_rest, s_rest) = (cr, or, sr);
+            work.push((chunk, c, o, s));
+        }
+        let job = move || {
+            work.into_par_iter()
+                .for_each(|(chunk, c, o, s)| chunk.run(c, o, s, n));
+        };
+        match &self.pool {
+            Some(p) => p.install(job),
+            None => job(),
+        }
+    }
+}
+
+#[pymethods]
+impl Fleet {
+    #[new]
+    #[pyo3(signature = (aircraft=None, n=1024, *, dt=1.0/120.0, seed=0, threads=None, wind=None))]
+    fn new(
+        py: Python<'_>,
+        aircraft: Option<&Bound<'_, PyAny>>,
+        n: i64,
+        dt: f64,
+        seed: i128,
+        threads: Option<i64>,
+        wind: Option<&Bound<'_, PyAny>>,
+    ) -> PyResult<Self> {
+        let wind = match wind::parse(wind)? {
+            WindArg::Constant(v) => v,
+            WindArg::Callable(_) => {
+                return Err(Error::Wind {
+                    reason: "a Fleet steps without the interpreter, so its wind must be a \
+                             constant vector (3 floats, m/s); use a Sim for a callable wind"
+                        .into(),
+                }
+                .into());
+            }
+        };
+        let (a, n, dt, seed, threads, pool) = guard(|| {
+            let a = match aircraft {
+                Some(obj) => Arc::new(definition::aircraft(obj)?.1),
+                None => Arc::new(pfc_rapier::presets::trainer()),
+            };
+            if n < 1 {
+                return Err(Error::argument("n", format!("must be >= 1, got {n}")));
+            }
+            let dt = flight::dt_arg(dt)?;
+            let seed = flight::seed_arg(seed)?;
+            let (threads, pool) = match threads {
+                None => (rayon::current_num_threads(), None),
+                Some(t) if t >= 1 => {
+                    let pool = rayon::ThreadPoolBuilder::new()
+                        .num_threads(t as usize)
+                        .thread_name(|i| format!("pfc-fleet-{i}"))
+                        .build()
+                        .map_err(|e| Error::argument("threads", e.to_string()))?;
+                    (t as usize, Some(Arc::new(pool)))
+                }
+                Some(t) => {
+                    return Err(Error::argument(
+                        "threads",
+                        format!("must be >= 1 or None (all cores), got {t}"),
+                    ));
+                }
+            };
+            Ok((a, n as usize, dt, seed, threads, pool))
+        })?;
+        let signal_columns: Vec<String> = signals::names_and_units(a.engine_count())
+            .into_iter()
+            .map(|(name, _)| name)
+            .collect();
+        let controls = arrays::zeros2(py, n, CTRL);
+        let obs_buf = arrays::zeros2(py, n, OBS);
+        let sig_buf = arrays::zeros2(py, n, signal_columns.len());
+        let observations = read_only_view(&obs_buf)?;
+        let signal_array = read_only_view(&sig_buf)?;
+        let sig_dict = PyDict::new(py);
+        for (j, name) in signal_columns.iter().enumerate() {
+            let col = signal_array.get_item((PySlice::full(py), j))?;
+            sig_dict.set_item(name, col)?;
+        }
+        let mut fleet = Fleet {
+            chunks: Locked::new(Vec::new()),
+            aircraft: a,
+            n,
+            dt,
+            seed,
+            wind,
+            threads,
+            pool,
+            uid: NEXT_UID.fetch_add(1, Ordering::Relaxed),
+            controls: controls.unbind(),
+            obs_buf: obs_buf.unbind(),
+            sig_buf: sig_buf.unbind(),
+            observations: observations.unbind(),
+            signal_array: signal_array.unbind(),
+            signals: sig_dict.unbind(),
+            signal_columns,
+        };
+        let chunks = guard_py(|| Ok(fleet.build()))?;
+        fleet.chunks = Locked::new(chunks);
+        fleet.refresh(py)?;
+        Ok(fleet)
+    }
+
+    /// Step every aircraft `n` times with `controls` (float32 [N, 5]: pitch, roll, yaw, throttle,
+    /// flaps), or with the controls in force when omitted. Fills `observations` and `signals`.
+    #[pyo3(signature = (controls=None, n=1))]
+    fn step(
+        &mut self,
+        py: Python<'_>,
+        controls: Option<&Bound<'_, PyAny>>,
+        n: i64,
+    ) -> PyResult<()> {
+        if n < 0 {
+            return Err(Error::argument("n", format!("must be >= 0, got {n}")).into());
+        }
+        if let Some(c) = controls {
+            self.load_controls(py, c)?;
+        }
+        let ctrl = self.check_controls(py)?;
+        let obs = self.obs_buf.clone_ref(py);
+        let sig = self.sig_buf.clone_ref(py);
+        let obs = obs.bind(py);
+        let sig = sig.bind(py);
+        let mut obs_rw = obs.readwrite();
+        let mut sig_rw = sig.readwrite();
+        let o = obs_rw.as_slice_mut()?;
+        let s = sig_rw.as_slice_mut()?;
+        py.detach(|| {
+            guard(|| {
+                self.run_parallel(&ctrl, o, s, n as u64);
+                Ok(())
+            })
+        })?;
+        Ok(())
+    }
+
+    /// Put every aircraft in trimmed level flight at `airspeed` (m/s) and `altitude` (m) over its
+    /// position, keeping its heading; sets `controls` to the trim. Returns the trim.
+    #[pyo3(signature = (airspeed=50.0, altitude=1000.0))]
+    fn trim<'py>(
+        &mut self,
+        py: Python<'py>,
+        airspeed: f64,
+        altitude: f64,
+    ) -> PyResult<Bound<'py, PyDict>> {
+        let t = guard(|| {
+            let t = flight::solve_trim(&self.aircraft, airspeed, altitude)?;
+            for c in self.chunks.get_mut().iter_mut() {
+                for j in 0..c.count {
+                    flight::place_trimmed(&mut c.world, AircraftId(j as u32), &t)?;
+                }
+            }
+            Ok(t)
+        })?;
+        {
+            let ctrl = self.controls.bind(py);
+            let mut rw = ctrl.readwrite();
+            let mut a = rw.as_array_mut();
+            for mut row in a.rows_mut() {
+                row.assign(&numpy::ndarray::arr1(&[
+                    t.pitch_input,
+                    0.0,
+                    0.0,
+                    t.throttle,
+                    0.0,
+                ]));
+            }
+        }
+        self.refresh(py)?;
+        flight::trim_dict(py, &t)
+    }
+
+    /// Start again: every aircraft (or only those in `indices`) back on its grid spot at rest, its
+    /// controls zeroed; `seed` changes the gust seeds (aircraft i gets the phase of seed + i).
+    #[pyo3(signature = (indices=None, *, seed=None))]
+    fn reset(
+        &mut self,
+        py: Python<'_>,
+        indices: Option<&Bound<'_, PyAny>>,
+        seed: Option<i128>,
+    ) -> PyResult<()> {
+        if let Some(s) = seed {
+            self.seed = flight::seed_arg(s)?;
+        }
+        let which = self.indices(indices)?;
+        guard(|| {
+            if indices.is_none() {
+                let chunks = self.build();
+                *self.chunks.get_mut() = chunks;
+                return Ok(());
+            }
+            for &i in &which {
+                let spawn = self.spawn(i);
+                let aircraft = self.aircraft.clone();
+                let gust = flight::fleet_gust_seed(self.seed, i);
+                let (world, id) =
+                    Self::locate(self.chunks.get_mut(), i).ok_or(Error::AircraftIndex {
+                        index: i as i64,
+                        count: Some(self.n),
+                    })?;
+                world.set_body_state(
+                    id,
+                    &pfc_core::model::BodyState {
+                        position: spawn.pose.position,
+                        orientation: spawn.pose.orientation,
+                        linear_velocity: spawn.velocity,
+                        angular_velocity: spawn.angular_velocity,
+                    },
+                )?;
+                let f = world.flight_mut(id)?;
+                f.inputs = Inputs::default();
+                *f.state_mut() = State::with_gust_seed(&aircraft, gust);
+            }
+            Ok(())
+        })?;
+        {
+            let ctrl = self.controls.bind(py);
+            let mut rw = ctrl.readwrite();
+            let mut a = rw.as_array_mut();
+            for &i in &which {
+                a.row_mut(i).fill(0.0);
+            }
+        }
+        self.refresh(py)
+    }
+
+    /// Teleport aircraft: `position`, `velocity`, `angular_velocity` are [K, 3] and `attitude`
+    /// [K, 4] (x, y, z, w), for the K aircraft in `indices` (all N when omitted).
+    #[pyo3(signature = (*, position=None, velocity=None, attitude=None, angular_velocity=None, indices=None))]
+    fn set_state(
+        &mut self,
+        py: Python<'_>,
+        position: Option<&Bound<'_, PyAny>>,
+        velocity: Option<&Bound<'_, PyAny>>,
+        attitude: Option<&Bound<'_, PyAny>>,
+        angular_velocity: Option<&Bound<'_, PyAny>>,
+        indices: Option<&Bound<'_, PyAny>>,
+    ) -> PyResult<()> {
+        let which = self.indices(indices)?;
+        let k = which.len();
+        let p = position
+            .map(|a| arrays::rows("position", a, k, 3))
+            .transpose()?;
+        let v = velocity
+            .map(|a| arrays::rows("velocity", a, k, 3))
+            .transpose()?;
+        let q = attitude
+            .map(|a| arrays::rows("attitude", a, k, 4))
+            .transpose()?;
+        let w = angular_velocity
+            .map(|a| arrays::rows("angular_velocity", a, k, 3))
+            .transpose()?;
+        let v3 = |x: &Option<Vec<f32>>, r: usize| {
+            x.as_ref()
+                .map(|x| Vec3::new(x[3 * r], x[3 * r + 1], x[3 * r + 2]))
+        };
+        guard(|| {
+            for (r, &i) in which.iter().enumerate() {
+                let attitude = match &q {
+                    Some(q) => Some(arrays::quat_from(
+                        "attitude",
+                        [q[4 * r], q[4 * r + 1], q[4 * r + 2], q[4 * r + 3]].map(f64::from),
+                    )?),
+                    None => None,
+                };
+                let args = flight::StateArgs {
+                    position: v3(&p, r),
+                    velocity: v3(&v, r),
+                    attitude,
+                    angular_velocity: v3(&w, r),
+                };
+                let (world, id) =
+                    Self::locate(self.chunks.get_mut(), i).ok_or(Error::AircraftIndex {
+                        index: i as i64,
+                        count: Some(self.n),
+                    })?;
+                args.apply(world, id)?;
+            }
+            Ok(())
+        })?;
+        self.refresh(py)
+    }
+
+    /// The exact state of every aircraft and the controls, for `restore`.
+    fn snapshot(&self, py: Python<'_>) -> PyResult<Snapshot> {
+        let extra = self.check_controls(py).unwrap_or_default();
+        Ok(guard(|| {
+            let worlds = self
+                .chunks
+                .get()
+                .iter()
+                .map(|c| c.world.snapshot())
+                .collect();
+            Ok(Snapshot::many(worlds, self.uid, self.n, extra))
+        })?)
+    }
+
+    /// Return to a snapshot of this Fleet; the run continues bit-identically.
+    fn restore(&mut self, py: Python<'_>, snapshot: PyRef<'_, Snapshot>) -> PyResult<()> {
+        guard(|| {
+            snapshot.check("Fleet", self.uid, self.n)?;
+            let chunks = self.chunks.get_mut();
+            if snapshot.worlds().len() != chunks.len() {
+                return Err(Error::Snapshot {
+                    reason: "the snapshot's worlds do not match this Fleet's".into(),
+                });
+            }
+            for (c, w) in chunks.iter_mut().zip(snapshot.worlds()) {
+                c.world.restore(w);
+            }
+            Ok(())
+        })?;
+        if snapshot.extra().len() == self.n * CTRL {
+            let ctrl = self.controls.bind(py);
+            let mut rw = ctrl.readwrite();
+            rw.as_slice_mut()?.copy_from_slice(snapshot.extra());
+        }
+        self.refresh(py)
+    }
+
+    /// The commands in force, float32 [N, 5] (pitch, roll, yaw, throttle, flaps); writable.
+    #[getter]
+    fn controls<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f32>> {
+        self.controls.bind(py).clone()
+    }
+
+    /// float32 [N, 13], `OBSERVATION_COLUMNS`; read-only, filled by every step.
+    #[getter]
+    fn observations<'py>(&self, py: Python<'py>) -> Bound<'py, PyAny> {
+        self.observations.bind(py).clone()
+    }
+
+    /// Every signal, float32 [N, S] in the order of `signal_columns`; read-only.
+    #[getter]
+    fn signal_array<'py>(&self, py: Python<'py>) -> Bound<'py, PyAny> {
+        self.signal_array.bind(py).clone()
+    }
+
+    /// Signal name → float32 [N] view (a column of `signal_array`).
+    #[getter]
+    fn signals<'py>(&self, py: Python<'py>) -> Bound<'py, PyDict> {
+        self.signals.bind(py).clone()
+    }
+
+    /// The signal names, in column order.
+    #[getter]
+    fn signal_columns<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyTuple>> {
+        PyTuple::new(py, &self.signal_columns)
+    }
+
+    /// Signal name → unit.
+    #[getter]
+    fn signal_units<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        signals::units_dict(py, self.aircraft.engine_count())
+    }
+
+    /// Where each aircraft starts, float32 [N, 3], m (a grid on the ground, 50 m apart).
+    #[getter]
+    fn spawn_positions<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f32>>> {
+        let rows: Vec<Vec<f32>> = (0..self.n)
+            .map(|i| {
+                let p = self.spawn(i).pose.position;
+                vec![p.x, p.y, p.z]
+            })
+            .collect();
+        Ok(PyArray2::from_vec2(py, &rows).map_err(|e| Error::Internal {
+            reason: e.to_string(),
+        })?)
+    }
+
+    /// Number of aircraft.
+    #[getter]
+    fn n(&self) -> usize {
+        self.n
+    }
+
+    fn __len__(&self) -> usize {
+        self.n
+    }
+
+    /// The fixed step, s.
+    #[getter]
+    fn dt(&self) -> f64 {
+        self.dt as f64
+    }
+
+    /// The seed: aircraft i has the gust phase of `Sim(seed=seed + i)`.
+    #[getter]
+    fn seed(&self) -> u64 {
+        self.seed
+    }
+
+    /// Threads (and worlds) the Fleet steps on.
+    #[getter]
+    fn threads(&self) -> usize {
+        self.threads
+    }
+
+    /// Simulation time, s.
+    #[getter]
+    fn time(&self) -> f64 {
+        self.chunks.get().first().map_or(0.0, |c| c.world.time())
+    }
+
+    /// Fixed steps taken since the start (or the last full reset).
+    #[getter]
+    fn steps(&self) -> u64 {
+        self.chunks.get().first().map_or(0, |c| c.world.steps())
+    }
+
+    /// The validated definition of the aircraft as a dict.
+    fn definition<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        definition::to_dict(py, self.aircraft.def())
+    }
+
+    fn __repr__(&self) -> String {
+        format!(
+            "Fleet(aircraft={:?}, n={}, seed={}, dt={}, threads={})",
+            self.aircraft.def().name,
+            self.n,
+            self.seed,
+            self.dt,
+            self.threads
+        )
+    }
+}

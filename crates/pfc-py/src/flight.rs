@@ -1,0 +1,326 @@
+//! What `Sim` and `Fleet` share: building worlds, spawning, trimming and reading one aircraft.
+//!
+//! Keeping it in one place is what makes aircraft `i` of a `Fleet` bit-identical to the aircraft
+//! of a single `Sim`: both go through these functions.
+//!
+//! # Gust seeds
+//!
+//! Aircraft `k` of a `Sim(seed=s)` gets pfc-rapier's default gust phase
+//! `default_gust_seed(s, k)`. Aircraft `i` of a `Fleet(seed=s)` gets `default_gust_seed(s + i, 0)`,
+//! the phase of the single aircraft of `Sim(seed=s + i)`: a Fleet of N is N Sims seeded
+//! `s, s + 1, …, s + N − 1`, the way gymnasium seeds vector environments.
+
+use std::sync::Arc;
+
+use pfc_core::aircraft::Aircraft;
+use pfc_core::controls::ControlInputs;
+use pfc_core::math::{self, Real, Vec3};
+use pfc_core::model::{BodyState, Inputs, State};
+use pfc_rapier::trim::{self, Trim};
+use pfc_rapier::world::{
+    AircraftId, AircraftPose, Spawn, World, WorldConfig, attitude, default_gust_seed, gear_height,
+};
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+
+use crate::arrays;
+use crate::error::{Error, Result};
+
+/// Largest fixed step the bindings accept, s.
+pub const MAX_DT: f64 = 0.1;
+
+/// A checked `dt` argument, s.
+pub fn dt_arg(dt: f64) -> Result<Real> {
+    if dt.is_finite() && dt > 0.0 && dt <= MAX_DT {
+        Ok(dt as Real)
+    } else {
+        Err(Error::argument(
+            "dt",
+            format!("must be a step in (0, {MAX_DT}] s, got {dt}"),
+        ))
+    }
+}
+
+/// A checked `seed` argument: an integer in 0..2⁶⁴.
+pub fn seed_arg(seed: i128) -> Result<u64> {
+    u64::try_from(seed).map_err(|_| {
+        Error::argument(
+            "seed",
+            format!("must be an integer in [0, 2**64), got {seed}"),
+        )
+    })
+}
+
+/// The world a `Sim` or one chunk of a `Fleet` flies in: the default ground and runway.
+pub fn new_world(dt: Real, seed: u64) -> World {
+    World::new(WorldConfig {
+        dt,
+        seed,
+        ..WorldConfig::default()
+    })
+}
+
+/// Where an aircraft starts: on the runway threshold at rest, nose down the runway (heading 0),
+/// moved by `offset` (m) along the ground.
+pub fn spawn_on_ground(aircraft: &Aircraft, offset: Vec3) -> Spawn {
+    let mut s = Spawn::on_runway(gear_height(aircraft));
+    s.pose.position += offset;
+    s
+}
+
+/// The gust phase of aircraft `i` of a `Fleet(seed=s)` (see the module docs).
+pub fn fleet_gust_seed(seed: u64, i: usize) -> Real {
+    default_gust_seed(seed.wrapping_add(i as u64), 0)
+}
+
+/// Heading of an orientation, deg in [0, 360): 0 along −Z, 90 along +X (the `heading` signal).
+pub fn heading_deg(state: &BodyState) -> Real {
+    let f = state.orientation * -Vec3::z();
+    if f.x * f.x + f.z * f.z < 1.0e-12 {
+        0.0
+    } else {
+        math::wrap_360(math::deg(math::atan2(f.x, -f.z)))
+    }
+}
+
+/// A trim for `aircraft`, with the arguments checked.
+pub fn solve_trim(aircraft: &Aircraft, airspeed: f64, altitude: f64) -> Result<Trim> {
+    let v = arrays::finite("airspeed", airspeed)?;
+    let h = arrays::finite("altitude", altitude)?;
+    if v <= 0.0 {
+        return Err(Error::argument(
+            "airspeed",
+            format!("must be > 0 m/s, got {airspeed}"),
+        ));
+    }
+    trim::level(aircraft, v, h).map_err(Error::from)
+}
+
+/// Put aircraft `id` in the trimmed level flight `t` at altitude `t.altitude_m`, over the point
+/// where it is now and keeping its heading: wings level, pitch attitude and velocity of the trim,
+/// no rotation, trim controls (flaps up), engines at the trim RPM, smoothed signals restarted.
+pub fn place_trimmed(world: &mut World, id: AircraftId, t: &Trim) -> Result<()> {
+    let now = world.body_state(id)?;
+    let heading = heading_deg(&now);
+    let position = Vec3::new(now.position.x, t.altitude_m, now.position.z);
+    let pose = AircraftPose::from_attitude(position, heading, t.pitch_deg, 0.0);
+    let level = attitude(heading, 0.0, 0.0) * -Vec3::z();
+    world.set_body_state(
+        id,
+        &BodyState {
+            position,
+            orientation: pose.orientation,
+            linear_velocity: level * t.airspeed_ms,
+            angular_velocity: Vec3::zeros(),
+        },
+    )?;
+    let flight = world.flight_mut(id)?;
+    let controls = t.controls();
+    flight.inputs.controls = controls;
+    let state = flight.state_mut();
+    for e in state.engines.iter_mut() {
+        e.rpm = t.rpm;
+    }
+    state.applied = controls;
+    state.flap_angle_deg = 0.0;
+    restart_smoothing(state);
+    Ok(())
+}
+
+/// Forget the smoothed AGL and gLoad and the previous velocity, so a teleport does not show up as a
+/// spike in the signals.
+pub fn restart_smoothing(state: &mut State) {
+    state.agl_smoothed = None;
+    state.prev_velocity = None;
+    state.g_load = 1.0;
+}
+
+/// The trim as the dict `Sim.trim` returns.
+pub fn trim_dict<'py>(py: Python<'py>, t: &Trim) -> PyResult<Bound<'py, PyDict>> {
+    let d = PyDict::new(py);
+    d.set_item("throttle", t.throttle as f64)?;
+    d.set_item("pitch", t.pitch_input as f64)?;
+    d.set_item("alpha_deg", t.alpha_deg as f64)?;
+    d.set_item("pitch_deg", t.pitch_deg as f64)?;
+    d.set_item("elevator_deg", t.elevator_deg as f64)?;
+    d.set_item("rpm", t.rpm as f64)?;
+    d.set_item("airspeed", t.airspeed_ms as f64)?;
+    d.set_item("altitude", t.altitude_m as f64)?;
+    d.set_item("thrust_n", t.thrust_n as f64)?;
+    d.set_item("drag_n", t.drag_n as f64)?;
+    d.set_item("lift_n", t.lift_n as f64)?;
+    d.set_item("lift_to_drag", t.lift_to_drag() as f64)?;
+    Ok(d)
+}
+
+/// Controls given as optional keywords, over the current ones.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct ControlArgs {
+    pub pitch: Option<f64>,
+    pub roll: Option<f64>,
+    pub yaw: Option<f64>,
+    pub throttle: Option<f64>,
+    pub flaps: Option<f64>,
+}
+
+impl ControlArgs {
+    /// `current` with the given values replaced; each must be finite (the core clamps the range).
+    pub fn over(&self, current: ControlInputs) -> Result<ControlInputs> {
+        let pick = |name: &str, v: Option<f64>, old: Real| -> Result<Real> {
+            v.map_or(Ok(old), |v| arrays::finite(name, v))
+        };
+        Ok(ControlInputs {
+            pitch: pick("pitch", self.pitch, current.pitch)?,
+            roll: pick("roll", self.roll, current.roll)?,
+            yaw: pick("yaw", self.yaw, current.yaw)?,
+            throttle: pick("throttle", self.throttle, current.throttle)?,
+            flaps: pick("flaps", self.flaps, current.flaps)?,
+        })
+    }
+}
+
+/// The controls as a dict.
+pub fn controls_dict<'py>(py: Python<'py>, c: &ControlInputs) -> PyResult<Bound<'py, PyDict>> {
+    let d = PyDict::new(py);
+    d.set_item("pitch", c.pitch as f64)?;
+    d.set_item("roll", c.roll as f64)?;
+    d.set_item("yaw", c.yaw as f64)?;
+    d.set_item("throttle", c.throttle as f64)?;
+    d.set_item("flaps", c.flaps as f64)?;
+    Ok(d)
+}
+
+/// Health given as optional keywords, over the current inputs.
+pub fn health_over(
+    current: Inputs,
+    engines: usize,
+    hull: Option<f64>,
+    destroyed: Option<bool>,
+    failed_engines: Option<Vec<i64>>,
+) -> Result<Inputs> {
+    let mut inputs = current;
+    if let Some(h) = hull {
+        let h = arrays::finite("hull", h)?;
+        if !(0.0..=1.0).contains(&h) {
+            return Err(Error::argument(
+                "hull",
+                format!("must be in [0, 1] (1 = undamaged), got {h}"),
+            ));
+        }
+        inputs.hull_health = h;
+    }
+    if let Some(d) = destroyed {
+        inputs.destroyed = d;
+    }
+    if let Some(list) = failed_engines {
+        let mut mask = 0u32;
+        for e in list {
+            if e < 1 || e as usize > engines {
+                return Err(Error::argument(
+                    "failed_engines",
+                    format!(
+                        "engine numbers run from 1 to {engines} (as in EngineRPM_1..{engines}), \
+                         got {e}"
+                    ),
+                ));
+            }
+            mask |= 1 << (e - 1);
+        }
+        inputs.failed_engines = mask;
+    }
+    Ok(inputs)
+}
+
+/// The health part of the inputs as a dict.
+pub fn health_dict<'py>(
+    py: Python<'py>,
+    i: &Inputs,
+    engines: usize,
+) -> PyResult<Bound<'py, PyDict>> {
+    let d = PyDict::new(py);
+    d.set_item("hull", i.hull_health as f64)?;
+    d.set_item("destroyed", i.destroyed)?;
+    let failed: Vec<usize> = (0..engines)
+        .filter(|k| i.failed_engines & (1 << k) != 0)
+        .map(|k| k + 1)
+        .collect();
+    d.set_item("failed_engines", failed)?;
+    Ok(d)
+}
+
+/// A state override given as optional values.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct StateArgs {
+    pub position: Option<Vec3>,
+    pub velocity: Option<Vec3>,
+    pub attitude: Option<pfc_core::math::Quat>,
+    pub angular_velocity: Option<Vec3>,
+}
+
+impl StateArgs {
+    /// Teleport aircraft `id`: the given parts replace the current ones. The smoothed signals
+    /// restart so the jump does not show up as a spike in gLoad or altitudeAGL.
+    pub fn apply(&self, world: &mut World, id: AircraftId) -> Result<()> {
+        let mut s = world.body_state(id)?;
+        if let Some(p) = self.position {
+            s.position = p;
+        }
+        if let Some(v) = self.velocity {
+            s.linear_velocity = v;
+        }
+        if let Some(q) = self.attitude {
+            s.orientation = q;
+        }
+        if let Some(w) = self.angular_velocity {
+            s.angular_velocity = w;
+        }
+        world.set_body_state(id, &s)?;
+        restart_smoothing(world.flight_mut(id)?.state_mut());
+        Ok(())
+    }
+}
+
+/// A `World` made shareable between threads for pyo3 (which requires `Sync` classes): the world's
+/// weather source is only `Send`. `&mut` access needs no lock; `&` access takes an uncontended one.
+pub struct Locked<T>(std::sync::Mutex<T>);
+
+impl<T> Locked<T> {
+    /// Wrap `value`.
+    pub fn new(value: T) -> Self {
+        Self(std::sync::Mutex::new(value))
+    }
+
+    /// Shared access (a caught panic cannot leave the value unusable: poisoning is ignored).
+    pub fn get(&self) -> std::sync::MutexGuard<'_, T> {
+        self.0.lock().unwrap_or_else(|e| e.into_inner())
+    }
+
+    /// Exclusive access, without locking.
+    pub fn get_mut(&mut self) -> &mut T {
+        self.0.get_mut().unwrap_or_else(|e| e.into_inner())
+    }
+}
+
+/// One aircraft to (re)create: its validated definition and how it starts.
+#[derive(Clone, Debug)]
+pub struct Entry {
+    pub aircraft: Arc<Aircraft>,
+    pub spawn: Spawn,
+}
+
+/// `pfc.attitude(heading_deg, pitch_deg, bank_deg)`: the quaternion `(x, y, z, w)` (body to world)
+/// of an aircraft with that heading (0 along −Z, 90 along +X), pitch (nose up positive) and bank
+/// (right wing down positive): the inverse of the `heading`, `pitch` and `bank` signals.
+#[pyfunction(name = "attitude")]
+#[pyo3(signature = (heading_deg=0.0, pitch_deg=0.0, bank_deg=0.0))]
+pub fn attitude_quat(
+    heading_deg: f64,
+    pitch_deg: f64,
+    bank_deg: f64,
+) -> PyResult<(f64, f64, f64, f64)> {
+    let h = arrays::finite("heading_deg", heading_deg)?;
+    let p = arrays::finite("pitch_deg", pitch_deg)?;
+    let b = arrays::finite("bank_deg", bank_deg)?;
+    let [x, y, z, w] = arrays::quat_xyzw(&attitude(h, p, b));
+    Ok((x as f64, y as f64, z as f64, w as f64))
+}

@@ -1,0 +1,96 @@
+//! Instrument signals as Python sees them: names (REFERENCE §8), units and the order of the
+//! Fleet's signal columns.
+//!
+//! The aircraft-wide signals come first, in the core's wire order (`airspeed`, `groundspeed`, ...,
+//! `sideslip`), then `EngineRPM_1 … EngineRPM_n`, then `PropellerAngle_1 … PropellerAngle_n`.
+
+use pfc_core::signals::{ENGINE_RPM, PROPELLER_ANGLE, SIGNALS, Signals};
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+
+/// A unit symbol as the Python API spells it (`"1"` is a dimensionless fraction).
+fn symbol(unit: pfc_core::signals::Unit) -> &'static str {
+    unit.symbol()
+}
+
+/// Every signal name of an aircraft with `engines` engines, with its unit, in column order.
+pub fn names_and_units(engines: usize) -> Vec<(String, &'static str)> {
+    let mut v: Vec<(String, &'static str)> = SIGNALS
+        .iter()
+        .map(|s| (s.name().to_string(), symbol(s.unit())))
+        .collect();
+    for i in 1..=engines {
+        v.push((
+            format!("{}{i}", ENGINE_RPM.name()),
+            symbol(ENGINE_RPM.unit()),
+        ));
+    }
+    for i in 1..=engines {
+        v.push((
+            format!("{}{i}", PROPELLER_ANGLE.name()),
+            symbol(PROPELLER_ANGLE.unit()),
+        ));
+    }
+    v
+}
+
+/// How many signal columns an aircraft with `engines` engines has.
+pub fn count(engines: usize) -> usize {
+    SIGNALS.len() + 2 * engines
+}
+
+/// Write the signals into `row` in column order (`row.len()` must be [`count`]).
+pub fn fill_row(s: &Signals, row: &mut [f32]) {
+    let fixed = s.values();
+    let n = fixed.len();
+    row[..n].copy_from_slice(&fixed);
+    let e = s.engine_rpm.len();
+    row[n..n + e].copy_from_slice(&s.engine_rpm);
+    row[n + e..n + 2 * e].copy_from_slice(&s.propeller_angle_deg);
+}
+
+/// The signals as a dict name → float.
+pub fn to_dict<'py>(py: Python<'py>, s: &Signals) -> PyResult<Bound<'py, PyDict>> {
+    let d = PyDict::new(py);
+    let mut err = None;
+    s.for_each(|spec, engine, v| {
+        if err.is_some() {
+            return;
+        }
+        let r = match engine {
+            None => d.set_item(spec.name(), v as f64),
+            Some(i) => d.set_item(format!("{}{i}", spec.name()), v as f64),
+        };
+        if let Err(e) = r {
+            err = Some(e);
+        }
+    });
+    match err {
+        Some(e) => Err(e),
+        None => Ok(d),
+    }
+}
+
+/// `pfc.SIGNAL_UNITS`: name → unit for the aircraft-wide signals, plus the per-engine templates
+/// `EngineRPM_n` and `PropellerAngle_n`.
+pub fn units_table<'py>(py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+    let d = PyDict::new(py);
+    for s in SIGNALS {
+        d.set_item(s.name(), symbol(s.unit()))?;
+    }
+    d.set_item(format!("{}n", ENGINE_RPM.name()), symbol(ENGINE_RPM.unit()))?;
+    d.set_item(
+        format!("{}n", PROPELLER_ANGLE.name()),
+        symbol(PROPELLER_ANGLE.unit()),
+    )?;
+    Ok(d)
+}
+
+/// A dict of this aircraft's signal names → units, in column order.
+pub fn units_dict<'py>(py: Python<'py>, engines: usize) -> PyResult<Bound<'py, PyDict>> {
+    let d = PyDict::new(py);
+    for (name, unit) in names_and_units(engines) {
+        d.set_item(name, unit)?;
+    }
+    Ok(d)
+}

@@ -1,0 +1,534 @@
+//! `pfc.Sim`: one rapier world with one aircraft or a few, stepped from Python.
+//!
+//! Aircraft are addressed by their index (0 is the one the constructor adds; `add_aircraft`
+//! returns the next). The properties `signals`, `state`, `surfaces` and `controls` are those of
+//! aircraft 0; `get_signals(aircraft=i)` and friends read any other.
+//!
+//! `step()` releases the interpreter (other Python threads run meanwhile) unless the wind is a
+//! Python callable, which needs it.
+
+use std::sync::Arc;
+use std::sync::atomic::{AtomicU64, Ordering};
+
+use numpy::{PyArray2, PyArray3};
+use pfc_core::aircraft::Aircraft;
+use pfc_rapier::debug::DebugLine;
+use pfc_rapier::world::{AircraftId, World};
+use pyo3::prelude::*;
+use pyo3::types::{PyDict, PyList};
+
+use crate::arrays;
+use crate::definition;
+use crate::error::{Error, Result, guard, guard_py};
+use crate::flight::{self, ControlArgs, Entry, Locked, StateArgs};
+use crate::signals;
+use crate::snapshot::Snapshot;
+use crate::wind::{self, ErrorSlot, WindArg};
+
+/// Gives every Sim an identity, so a snapshot is only restored where it belongs.
+static NEXT_UID: AtomicU64 = AtomicU64::new(1);
+
+/// A simulation: a world with a ground and runway, one aircraft or more, and a wind.
+#[pyclass(module = "pfc._pfc")]
+pub struct Sim {
+    world: Locked<World>,
+    entries: Vec<Entry>,
+    dt: f32,
+    seed: u64,
+    wind: WindArg,
+    wind_error: ErrorSlot,
+    uid: u64,
+}
+
+impl Sim {
+    fn build_world(&self, py: Python<'_>) -> World {
+        let mut world = flight::new_world(self.dt, self.seed);
+        world.set_weather(wind::source(&self.wind, py, &self.wind_error));
+        for e in &self.entries {
+            world.spawn(e.aircraft.clone(), &e.spawn);
+        }
+        world
+    }
+
+    fn id(&self, aircraft: i64) -> Result<AircraftId> {
+        let n = self.entries.len();
+        if aircraft >= 0 && (aircraft as usize) < n {
+            Ok(AircraftId(aircraft as u32))
+        } else {
+            Err(Error::AircraftIndex {
+                index: aircraft,
+                count: Some(n),
+            })
+        }
+    }
+
+    /// Run `n` steps, with the interpreter released when the wind allows it.
+    fn run_steps(&mut self, py: Python<'_>, n: u64) -> PyResult<()> {
+        if self.wind.is_python() {
+            for _ in 0..n {
+                guard(|| {
+                    self.world.get_mut().step();
+                    Ok(())
+                })?;
+                if let Some(e) = wind::take_error(&self.wind_error) {
+                    return Err(e);
+                }
+            }
+            Ok(())
+        } else {
+            let world = self.world.get_mut();
+            py.detach(|| {
+                guard(|| {
+                    for _ in 0..n {
+                        world.step();
+                    }
+                    Ok(())
+                })
+            })
+            .map_err(PyErr::from)
+        }
+    }
+
+    /// The entry point shared by the constructor and `add_aircraft`.
+    fn make_entry(aircraft: &Bound<'_, PyAny>) -> Result<Arc<Aircraft>> {
+        let (_, a) = definition::aircraft(aircraft)?;
+        Ok(Arc::new(a))
+    }
+
+    /// The fixed step, s.
+    pub(crate) fn dt_real(&self) -> f32 {
+        self.dt
+    }
+
+    /// The id of aircraft index `aircraft`, checked.
+    pub(crate) fn aircraft_id(&self, aircraft: i64) -> Result<AircraftId> {
+        self.id(aircraft)
+    }
+
+    /// The world, mutable.
+    pub(crate) fn world_mut(&mut self) -> &mut World {
+        self.world.get_mut()
+    }
+}
+
+fn state_dict<'py>(py: Python<'py>, world: &World, id: AircraftId) -> PyResult<Bound<'py, PyDict>> {
+    let s = world.body_state(id).map_err(Error::from)?;
+    let wind = world.flight(id).map_err(Error::from)?.output().wind;
+    let d = PyDict::new(py);
+    d.set_item("position", arrays::array3(py, &s.position))?;
+    d.set_item("velocity", arrays::array3(py, &s.linear_velocity))?;
+    d.set_item(
+        "attitude",
+        arrays::array(py, arrays::quat_xyzw(&s.orientation)),
+    )?;
+    d.set_item("angular_velocity", arrays::array3(py, &s.angular_velocity))?;
+    d.set_item("wind", arrays::array3(py, &wind))?;
+    Ok(d)
+}
+
+fn surfaces_list<'py>(
+    py: Python<'py>,
+    world: &World,
+    id: AircraftId,
+) -> PyResult<Bound<'py, PyList>> {
+    let flight = world.flight(id).map_err(Error::from)?;
+    let aircraft = flight.aircraft();
+    let list = PyList::empty(py);
+    for (p, s) in aircraft
+        .panels()
+        .iter()
+        .zip(flight.output().surfaces.iter())
+    {
+        let d = PyDict::new(py);
+        d.set_item("name", &aircraft.def().surfaces[p.surface].name)?;
+        d.set_item("mirrored", p.mirrored)?;
+        d.set_item("alpha_deg", s.alpha_deg as f64)?;
+        d.set_item("deflection_deg", s.deflection_deg as f64)?;
+        d.set_item("cl", s.cl as f64)?;
+        d.set_item("cd", s.cd as f64)?;
+        d.set_item("cm", s.cm as f64)?;
+        d.set_item("airspeed", s.airspeed as f64)?;
+        d.set_item("force", arrays::array3(py, &s.force))?;
+        d.set_item("point", arrays::array3(py, &s.point))?;
+        list.append(d)?;
+    }
+    Ok(list)
+}
+
+/// Debug lines as `(segments [M, 2, 3], colors [M, 4])` float32 arrays.
+pub fn lines_to_arrays<'py>(
+    py: Python<'py>,
+    lines: &[DebugLine],
+) -> PyResult<(Bound<'py, PyArray3<f32>>, Bound<'py, PyArray2<f32>>)> {
+    let segs: Vec<Vec<Vec<f32>>> = lines
+        .iter()
+        .map(|l| vec![l.a.to_vec(), l.b.to_vec()])
+        .collect();
+    let cols: Vec<Vec<f32>> = lines.iter().map(|l| l.color.to_vec()).collect();
+    let segments = if segs.is_empty() {
+        PyArray3::zeros(py, [0, 2, 3], false)
+    } else {
+        PyArray3::from_vec3(py, &segs)?
+    };
+    let colors = if cols.is_empty() {
+        PyArray2::zeros(py, [0, 4], false)
+    } else {
+        PyArray2::from_vec2(py, &cols)?
+    };
+    Ok((segments, colors))
+}
+
+#[pymethods]
+impl Sim {
+    #[new]
+    #[pyo3(signature = (aircraft=None, *, seed=0, dt=1.0/120.0, wind=None))]
+    fn new(
+        py: Python<'_>,
+        aircraft: Option<&Bound<'_, PyAny>>,
+        seed: i128,
+        dt: f64,
+        wind: Option<&Bound<'_, PyAny>>,
+    ) -> PyResult<Self> {
+        let wind_arg = wind::parse(wind)?;
+        guard_py(|| {
+            let dt = flight::dt_arg(dt)?;
+            let seed = flight::seed_arg(seed)?;
+            let a = match aircraft {
+                Some(obj) => Self::make_entry(obj)?,
+                None => Arc::new(pfc_rapier::presets::trainer()),
+            };
+            let spawn = flight::spawn_on_ground(&a, pfc_core::math::Vec3::zeros());
+            let mut sim = Sim {
+                world: Locked::new(flight::new_world(dt, seed)),
+                entries: vec![Entry { aircraft: a, spawn }],
+                dt,
+                seed,
+                wind: wind_arg,
+                wind_error: ErrorSlot::default(),
+                uid: NEXT_UID.fetch_add(1, Ordering::Relaxed),
+            };
+            sim.world = Locked::new(sim.build_world(py));
+            Ok(sim)
+        })
+    }
+
+    /// Add an aircraft (on the runway at rest, or where `position`/`velocity`/`attitude` say);
+    /// returns its index.
+    #[pyo3(signature = (aircraft=None, *, position=None, velocity=None, attitude=None, angular_velocity=None))]
+    fn add_aircraft(
+        &mut self,
+        aircraft: Option<&Bound<'_, PyAny>>,
+        position: Option<&Bound<'_, PyAny>>,
+        velocity: Option<&Bound<'_, PyAny>>,
+        attitude: Option<&Bound<'_, PyAny>>,
+        angular_velocity: Option<&Bound<'_, PyAny>>,
+    ) -> PyResult<usize> {
+        Ok(guard(|| {
+            let a = match aircraft {
+                Some(obj) => Self::make_entry(obj)?,
+                None => Arc::new(pfc_rapier::presets::trainer()),
+            };
+            let mut spawn = flight::spawn_on_ground(&a, pfc_core::math::Vec3::zeros());
+            if let Some(p) = position {
+                spawn.pose.position = arrays::vec3("position", p)?;
+            }
+            if let Some(q) = attitude {
+                spawn.pose.orientation = arrays::quat("attitude", q)?;
+            }
+            if let Some(v) = velocity {
+                spawn.velocity = arrays::vec3("velocity", v)?;
+            }
+            if let Some(w) = angular_velocity {
+                spawn.angular_velocity = arrays::vec3("angular_velocity", w)?;
+            }
+            let id = self.world.get_mut().spawn(a.clone(), &spawn);
+            self.entries.push(Entry { aircraft: a, spawn });
+            Ok(id.0 as usize)
+        })?)
+    }
+
+    /// How many aircraft this simulation flies.
+    #[getter]
+    fn aircraft_count(&self) -> usize {
+        self.entries.len()
+    }
+
+    /// The fixed step, s.
+    #[getter]
+    fn dt(&self) -> f64 {
+        self.dt as f64
+    }
+
+    /// The seed of the gust phases.
+    #[getter]
+    fn seed(&self) -> u64 {
+        self.seed
+    }
+
+    /// Simulation time, s.
+    #[getter]
+    fn time(&self) -> f64 {
+        self.world.get().time()
+    }
+
+    /// Fixed steps taken since the start (or the last reset).
+    #[getter]
+    fn steps(&self) -> u64 {
+        self.world.get().steps()
+    }
+
+    /// Set the controls of one aircraft; omitted ones keep their value.
+    #[pyo3(signature = (*, pitch=None, roll=None, yaw=None, throttle=None, flaps=None, aircraft=0))]
+    #[allow(clippy::too_many_arguments)]
+    fn set_controls(
+        &mut self,
+        pitch: Option<f64>,
+        roll: Option<f64>,
+        yaw: Option<f64>,
+        throttle: Option<f64>,
+        flaps: Option<f64>,
+        aircraft: i64,
+    ) -> PyResult<()> {
+        Ok(guard(|| {
+            let id = self.id(aircraft)?;
+            let args = ControlArgs {
+                pitch,
+                roll,
+                yaw,
+                throttle,
+                flaps,
+            };
+            let world = self.world.get_mut();
+            let c = args.over(world.inputs(id)?.controls)?;
+            world.set_controls(id, c)?;
+            Ok(())
+        })?)
+    }
+
+    /// The commanded controls of one aircraft.
+    #[pyo3(signature = (aircraft=0))]
+    fn get_controls<'py>(&self, py: Python<'py>, aircraft: i64) -> PyResult<Bound<'py, PyDict>> {
+        let id = self.id(aircraft)?;
+        let inputs = self.world.get().inputs(id).map_err(Error::from)?;
+        flight::controls_dict(py, &inputs.controls)
+    }
+
+    /// The commanded controls of aircraft 0.
+    #[getter(controls)]
+    fn controls_of_first<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        self.get_controls(py, 0)
+    }
+
+    /// Set hull health (0..1, scales thrust), destroyed (no thrust, RPM 0) and the failed engines
+    /// (numbers 1..n, as in `EngineRPM_n`); omitted ones keep their value.
+    #[pyo3(signature = (*, hull=None, destroyed=None, failed_engines=None, aircraft=0))]
+    fn set_health(
+        &mut self,
+        hull: Option<f64>,
+        destroyed: Option<bool>,
+        failed_engines: Option<Vec<i64>>,
+        aircraft: i64,
+    ) -> PyResult<()> {
+        Ok(guard(|| {
+            let id = self.id(aircraft)?;
+            let engines = self.entries[id.0 as usize].aircraft.engine_count();
+            let world = self.world.get_mut();
+            let inputs =
+                flight::health_over(world.inputs(id)?, engines, hull, destroyed, failed_engines)?;
+            world.set_inputs(id, inputs)?;
+            Ok(())
+        })?)
+    }
+
+    /// Hull health, destroyed and failed engines of one aircraft.
+    #[pyo3(signature = (aircraft=0))]
+    fn get_health<'py>(&self, py: Python<'py>, aircraft: i64) -> PyResult<Bound<'py, PyDict>> {
+        let id = self.id(aircraft)?;
+        let inputs = self.world.get().inputs(id).map_err(Error::from)?;
+        flight::health_dict(
+            py,
+            &inputs,
+            self.entries[id.0 as usize].aircraft.engine_count(),
+        )
+    }
+
+    /// Advance `n` fixed steps of `dt`.
+    #[pyo3(signature = (n=1))]
+    fn step(&mut self, py: Python<'_>, n: i64) -> PyResult<()> {
+        if n < 0 {
+            return Err(Error::argument("n", format!("must be >= 0, got {n}")).into());
+        }
+        self.run_steps(py, n as u64)
+    }
+
+    /// Advance by `seconds` of simulated time (rounded to whole steps).
+    fn run(&mut self, py: Python<'_>, seconds: f64) -> PyResult<()> {
+        let s = arrays::finite("seconds", seconds)?;
+        if s < 0.0 {
+            return Err(Error::argument("seconds", format!("must be >= 0, got {seconds}")).into());
+        }
+        let n = (seconds / self.dt as f64).round() as u64;
+        self.run_steps(py, n)
+    }
+
+    /// The instrument signals of one aircraft (REFERENCE §8 names; units in `signal_units`).
+    #[pyo3(signature = (aircraft=0))]
+    fn get_signals<'py>(&self, py: Python<'py>, aircraft: i64) -> PyResult<Bound<'py, PyDict>> {
+        let id = self.id(aircraft)?;
+        signals::to_dict(py, self.world.get().signals(id).map_err(Error::from)?)
+    }
+
+    /// The instrument signals of aircraft 0.
+    #[getter(signals)]
+    fn signals_of_first<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        self.get_signals(py, 0)
+    }
+
+    /// Signal name → unit for aircraft 0 (every name `signals` has).
+    #[getter]
+    fn signal_units<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        signals::units_dict(py, self.entries[0].aircraft.engine_count())
+    }
+
+    /// The body state of one aircraft: `position` (m), `velocity` (m/s), `attitude` (quaternion
+    /// x, y, z, w, body to world), `angular_velocity` (rad/s) and `wind` (m/s), world frame.
+    #[pyo3(signature = (aircraft=0))]
+    fn get_state<'py>(&self, py: Python<'py>, aircraft: i64) -> PyResult<Bound<'py, PyDict>> {
+        let id = self.id(aircraft)?;
+        state_dict(py, &self.world.get(), id)
+    }
+
+    /// The body state of aircraft 0.
+    #[getter(state)]
+    fn state_of_first<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        self.get_state(py, 0)
+    }
+
+    /// Teleport one aircraft: the given parts of its state replace the current ones.
+    #[pyo3(signature = (*, position=None, velocity=None, attitude=None, angular_velocity=None, aircraft=0))]
+    fn set_state(
+        &mut self,
+        position: Option<&Bound<'_, PyAny>>,
+        velocity: Option<&Bound<'_, PyAny>>,
+        attitude: Option<&Bound<'_, PyAny>>,
+        angular_velocity: Option<&Bound<'_, PyAny>>,
+        aircraft: i64,
+    ) -> PyResult<()> {
+        Ok(guard(|| {
+            let id = self.id(aircraft)?;
+            let args = StateArgs {
+                position: position.map(|p| arrays::vec3("position", p)).transpose()?,
+                velocity: velocity.map(|p| arrays::vec3("velocity", p)).transpose()?,
+                attitude: attitude.map(|p| arrays::quat("attitude", p)).transpose()?,
+                angular_velocity: angular_velocity
+                    .map(|p| arrays::vec3("angular_velocity", p))
+                    .transpose()?,
+            };
+            args.apply(self.world.get_mut(), id)
+        })?)
+    }
+
+    /// Each panel of one aircraft after the last step: name, mirrored, alpha_deg, deflection_deg,
+    /// cl, cd, cm, airspeed (m/s), force (N, world) and point (m, world).
+    #[pyo3(signature = (aircraft=0))]
+    fn get_surfaces<'py>(&self, py: Python<'py>, aircraft: i64) -> PyResult<Bound<'py, PyList>> {
+        let id = self.id(aircraft)?;
+        surfaces_list(py, &self.world.get(), id)
+    }
+
+    /// The panels of aircraft 0.
+    #[getter(surfaces)]
+    fn surfaces_of_first<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyList>> {
+        self.get_surfaces(py, 0)
+    }
+
+    /// Debug-draw segments `[M, 2, 3]` (m, world) and RGBA colors `[M, 4]` of one aircraft, or of
+    /// all with `aircraft=None`.
+    #[pyo3(signature = (aircraft=None))]
+    #[allow(clippy::type_complexity)]
+    fn debug_lines<'py>(
+        &self,
+        py: Python<'py>,
+        aircraft: Option<i64>,
+    ) -> PyResult<(Bound<'py, PyArray3<f32>>, Bound<'py, PyArray2<f32>>)> {
+        let mut lines = Vec::new();
+        let ids: Vec<AircraftId> = match aircraft {
+            Some(i) => vec![self.id(i)?],
+            None => (0..self.entries.len() as u32).map(AircraftId).collect(),
+        };
+        let world = self.world.get();
+        for id in ids {
+            world.debug_lines(id, &mut lines).map_err(Error::from)?;
+        }
+        lines_to_arrays(py, &lines)
+    }
+
+    /// Put one aircraft in trimmed level flight at `airspeed` (m/s) and `altitude` (m) over where
+    /// it is, keeping its heading, and set its controls; returns the trim.
+    #[pyo3(signature = (airspeed=50.0, altitude=1000.0, *, aircraft=0))]
+    fn trim<'py>(
+        &mut self,
+        py: Python<'py>,
+        airspeed: f64,
+        altitude: f64,
+        aircraft: i64,
+    ) -> PyResult<Bound<'py, PyDict>> {
+        let t = guard(|| {
+            let id = self.id(aircraft)?;
+            let a = self.entries[id.0 as usize].aircraft.clone();
+            let t = flight::solve_trim(&a, airspeed, altitude)?;
+            flight::place_trimmed(self.world.get_mut(), id, &t)?;
+            Ok(t)
+        })?;
+        flight::trim_dict(py, &t)
+    }
+
+    /// Start again: every aircraft back where it was added, time 0; `seed` changes the gust seed.
+    #[pyo3(signature = (*, seed=None))]
+    fn reset(&mut self, py: Python<'_>, seed: Option<i128>) -> PyResult<()> {
+        if let Some(s) = seed {
+            self.seed = flight::seed_arg(s)?;
+        }
+        wind::take_error(&self.wind_error);
+        self.world = Locked::new(guard_py(|| Ok(self.build_world(py)))?);
+        Ok(())
+    }
+
+    /// The exact state of the simulation, for `restore`.
+    fn snapshot(&self) -> PyResult<Snapshot> {
+        Ok(guard(|| {
+            Ok(Snapshot::new(
+                self.world.get().snapshot(),
+                self.uid,
+                self.entries.len(),
+            ))
+        })?)
+    }
+
+    /// Return to a snapshot of this simulation; the run continues bit-identically.
+    fn restore(&mut self, snapshot: PyRef<'_, Snapshot>) -> PyResult<()> {
+        Ok(guard(|| {
+            snapshot.check("Sim", self.uid, self.entries.len())?;
+            self.world.get_mut().restore(snapshot.world());
+            Ok(())
+        })?)
+    }
+
+    /// The validated definition of one aircraft as a dict (the TOML schema).
+    #[pyo3(signature = (aircraft=0))]
+    fn definition<'py>(&self, py: Python<'py>, aircraft: i64) -> PyResult<Bound<'py, PyAny>> {
+        let id = self.id(aircraft)?;
+        definition::to_dict(py, self.entries[id.0 as usize].aircraft.def())
+    }
+
+    fn __repr__(&self) -> String {
+        format!(
+            "Sim(aircraft={:?}, n={}, seed={}, dt={}, time={:.3})",
+            self.entries[0].aircraft.def().name,
+            self.entries.len(),
+            self.seed,
+            self.dt,
+            self.world.get().time()
+        )
+    }
+}

@@ -1,0 +1,195 @@
+//! The `wind` argument: `None` (calm), a constant vector, a callable `(position, time) -> vector`,
+//! or an object with a `wind(position, time)` method.
+//!
+//! Vectors are m/s in the world frame and point where the air moves (a wind *from* the west is
+//! `(+speed, 0, 0)`); `pfc.wind_from(speed, from_deg)` builds one from a meteorological direction.
+//! The source is read every 0.5 s of simulated time (REFERENCE §6), with `position` a float64 array
+//! of shape (3,), m, and `time` the simulation time, s. An exception raised by the callable stops
+//! the step and propagates out of `step()` unchanged; a return value that is not 3 finite floats
+//! raises `WindError`.
+
+use std::sync::{Arc, Mutex};
+
+use numpy::PyArray1;
+use pfc_core::math::{Real, Vec3};
+use pfc_core::wind::{ConstantWind, WeatherSource};
+use pyo3::prelude::*;
+
+use crate::error::{Error, Result};
+
+/// A wind argument, checked.
+#[derive(Debug)]
+pub enum WindArg {
+    /// The same vector everywhere, m/s.
+    Constant(Vec3),
+    /// A Python callable `(position, time) -> vector`.
+    Callable(Py<PyAny>),
+}
+
+impl WindArg {
+    /// Calm air.
+    pub fn calm() -> Self {
+        WindArg::Constant(Vec3::zeros())
+    }
+
+    /// True when stepping needs the interpreter (the wind is Python code).
+    pub fn is_python(&self) -> bool {
+        matches!(self, WindArg::Callable(_))
+    }
+
+    /// A copy sharing the same callable.
+    pub fn clone_ref(&self, py: Python<'_>) -> Self {
+        match self {
+            WindArg::Constant(v) => WindArg::Constant(*v),
+            WindArg::Callable(f) => WindArg::Callable(f.clone_ref(py)),
+        }
+    }
+}
+
+/// Three finite floats from a Python value, or a description of what it was.
+fn vec3_of(obj: &Bound<'_, PyAny>) -> std::result::Result<Vec3, String> {
+    let describe = |o: &Bound<'_, PyAny>| -> String {
+        if let Ok(shape) = o.getattr("shape") {
+            return format!("an array of shape {shape}");
+        }
+        if let Ok(n) = o.len() {
+            return format!("a {} of length {n}", type_name(o));
+        }
+        format!("{}", type_name(o))
+    };
+    let v: Vec<f64> = match obj.extract::<Vec<f64>>() {
+        Ok(v) => v,
+        Err(_) => {
+            let np_list = obj
+                .call_method0("tolist")
+                .ok()
+                .and_then(|l| l.extract::<Vec<f64>>().ok());
+            match np_list {
+                Some(v) => v,
+                None => return Err(describe(obj)),
+            }
+        }
+    };
+    if v.len() != 3 {
+        return Err(describe(obj));
+    }
+    if let Some(bad) = v.iter().find(|x| !x.is_finite()) {
+        return Err(format!("a non-finite component {bad}"));
+    }
+    Ok(Vec3::new(v[0] as Real, v[1] as Real, v[2] as Real))
+}
+
+fn type_name(o: &Bound<'_, PyAny>) -> String {
+    o.get_type()
+        .name()
+        .map(|n| n.to_string())
+        .unwrap_or_else(|_| "object".into())
+}
+
+/// Check a `wind` argument.
+pub fn parse(obj: Option<&Bound<'_, PyAny>>) -> Result<WindArg> {
+    let Some(obj) = obj else {
+        return Ok(WindArg::calm());
+    };
+    if obj.is_none() {
+        return Ok(WindArg::calm());
+    }
+    if let Ok(m) = obj.getattr("wind")
+        && m.is_callable()
+    {
+        return Ok(WindArg::Callable(m.unbind()));
+    }
+    if obj.is_callable() {
+        return Ok(WindArg::Callable(obj.clone().unbind()));
+    }
+    vec3_of(obj).map(WindArg::Constant).map_err(|got| Error::Wind {
+        reason: format!(
+            "expected None, 3 floats (m/s, world frame), a callable (position, time) -> vector or \
+             an object with a wind(position, time) method, got {got}"
+        ),
+    })
+}
+
+/// The first Python error a callable wind raised during a step, kept until the step returns.
+pub type ErrorSlot = Arc<Mutex<Option<PyErr>>>;
+
+/// A [`WeatherSource`] that calls Python. The interpreter is attached for each read (cheap when
+/// already attached), so this also works from a thread that released it.
+pub struct PyWeather {
+    callable: Py<PyAny>,
+    error: ErrorSlot,
+}
+
+impl PyWeather {
+    /// A source calling `callable`, parking its errors in `error`.
+    pub fn new(callable: Py<PyAny>, error: ErrorSlot) -> Self {
+        Self { callable, error }
+    }
+}
+
+impl WeatherSource for PyWeather {
+    fn wind(&mut self, position: Vec3, time: Real) -> Vec3 {
+        if self.error.lock().map(|e| e.is_some()).unwrap_or(true) {
+            return Vec3::zeros();
+        }
+        Python::attach(|py| {
+            let pos = PyArray1::from_vec(
+                py,
+                vec![position.x as f64, position.y as f64, position.z as f64],
+            );
+            let result = self
+                .callable
+                .bind(py)
+                .call1((pos, time as f64))
+                .and_then(|r| {
+                    vec3_of(&r).map_err(|got| {
+                        Error::Wind {
+                            reason: format!(
+                                "the wind callable must return 3 finite floats (m/s, world \
+                                 frame), got {got}"
+                            ),
+                        }
+                        .into()
+                    })
+                });
+            match result {
+                Ok(v) => v,
+                Err(e) => {
+                    if let Ok(mut slot) = self.error.lock()
+                        && slot.is_none()
+                    {
+                        *slot = Some(e);
+                    }
+                    Vec3::zeros()
+                }
+            }
+        })
+    }
+}
+
+/// Build the weather source of a wind argument.
+pub fn source(arg: &WindArg, py: Python<'_>, error: &ErrorSlot) -> Box<dyn WeatherSource + Send> {
+    match arg {
+        WindArg::Constant(v) => Box::new(ConstantWind(*v)),
+        WindArg::Callable(f) => Box::new(PyWeather::new(f.clone_ref(py), error.clone())),
+    }
+}
+
+/// Take the error a Python wind parked during a step, if any.
+pub fn take_error(slot: &ErrorSlot) -> Option<PyErr> {
+    slot.lock().ok().and_then(|mut e| e.take())
+}
+
+/// `pfc.wind_from(speed, from_deg)`: the wind vector (m/s, world frame) of a horizontal wind of
+/// `speed` m/s blowing from compass direction `from_deg` (0 = from −Z "north", 90 = from +X
+/// "east"); a westerly (270) blows toward +X.
+#[pyfunction]
+pub fn wind_from(speed: f64, from_deg: f64) -> PyResult<(f64, f64, f64)> {
+    for (name, v) in [("speed", speed), ("from_deg", from_deg)] {
+        if !v.is_finite() {
+            return Err(Error::argument(name, format!("must be finite, got {v}")).into());
+        }
+    }
+    let w = ConstantWind::from_direction(speed as Real, from_deg as Real).0;
+    Ok((w.x as f64, w.y as f64, w.z as f64))
+}

@@ -1,0 +1,69 @@
+"""pfc: a force-based fixed-wing flight model on rapier.
+
+The native module ``pfc._pfc`` (Rust, pyo3) does the work; this package re-exports its public
+names. The guide is ``docs/python.md``; every name is typed in ``pfc/_pfc.pyi``.
+
+Frames: world +Y up (gravity along -Y), heading 0 along -Z and 90 along +X; body +X right,
++Y up, -Z forward (the nose). Quaternions are ``(x, y, z, w)``, scalar last. Units are SI
+(m, s, kg, N, rad/s) except where a name says otherwise (``_deg``, ``_kmh``) and the signals,
+whose units are in ``SIGNAL_UNITS``.
+
+>>> import pfc
+>>> sim = pfc.Sim("trainer")
+>>> sim.trim(airspeed=50.0, altitude=1000.0)["throttle"] > 0
+True
+"""
+
+from __future__ import annotations
+
+from ._pfc import (
+    OBSERVATION_COLUMNS,
+    SIGNAL_UNITS,
+    AircraftFileError,
+    AircraftIndexError,
+    ArgumentError,
+    DefinitionError,
+    Fleet,
+    InternalError,
+    PfcError,
+    Pilot,
+    PresetError,
+    ShapeError,
+    Sim,
+    Snapshot,
+    SnapshotError,
+    TrimError,
+    WindError,
+    __version__,
+    aircraft_definition,
+    attitude,
+    presets,
+    surface_coefficients,
+    wind_from,
+)
+
+__all__ = [
+    "OBSERVATION_COLUMNS",
+    "SIGNAL_UNITS",
+    "AircraftFileError",
+    "AircraftIndexError",
+    "ArgumentError",
+    "DefinitionError",
+    "Fleet",
+    "InternalError",
+    "PfcError",
+    "Pilot",
+    "PresetError",
+    "ShapeError",
+    "Sim",
+    "Snapshot",
+    "SnapshotError",
+    "TrimError",
+    "WindError",
+    "__version__",
+    "aircraft_definition",
+    "attitude",
+    "presets",
+    "surface_coefficients",
+    "wind_from",
+]
