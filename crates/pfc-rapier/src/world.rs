@@ -326,6 +326,7 @@ pub struct World {
     pub(crate) accumulator: Real,
     ground: Option<ColliderHandle>,
     agl_buffer: Vec<Real>,
+    scene_buffer: Vec<ColliderHandle>,
     /// `colliders.len()` after the last rapier step: while it differs, the broad phase does not yet
     /// know every collider and the AGL rays test the colliders one by one.
     pub(crate) synced_colliders: usize,
@@ -365,6 +366,7 @@ impl World {
             accumulator: 0.0,
             ground: None,
             agl_buffer: Vec::new(),
+            scene_buffer: Vec::new(),
             synced_colliders: usize::MAX,
         };
         if world.config.ground == Ground::Runway {
@@ -654,15 +656,23 @@ impl World {
     /// Height above the scene straight below a world point, m, ignoring every aircraft; up to
     /// [`MAX_AGL_M`].
     pub fn height_above_ground(&self, point: Vec3) -> Real {
+        let mut scene = Vec::new();
+        scene_colliders(&self.bodies, &self.colliders, &mut scene);
         cast_agl(
             &self.broad_phase,
             &self.narrow_phase,
             &self.bodies,
             &self.colliders,
+            &scene,
+            self.use_bvh(scene.len()),
             None,
             point,
-            self.synced_colliders == self.colliders.len(),
         )
+    }
+
+    /// Whether AGL rays may walk the broad phase: it knows every collider, and the scene is big.
+    fn use_bvh(&self, scene_len: usize) -> bool {
+        self.synced_colliders == self.colliders.len() && scene_len > AGL_BRUTE_FORCE_MAX_COLLIDERS
     }
 
     /// Run fixed steps for `frame_dt` seconds of real time (the rest carries over). Returns the
@@ -718,7 +728,9 @@ impl World {
 
     fn apply_flight_models(&mut self, h: Real) {
         self.agl_buffer.clear();
-        let synced = self.synced_colliders == self.colliders.len();
+        let mut scene = std::mem::take(&mut self.scene_buffer);
+        scene_colliders(&self.bodies, &self.colliders, &mut scene);
+        let use_bvh = self.use_bvh(scene.len());
         for s in self.slots.iter().flatten() {
             let handle = s.flight.handle();
             let agl = match self.bodies.get(handle) {
@@ -727,14 +739,16 @@ impl World {
                     &self.narrow_phase,
                     &self.bodies,
                     &self.colliders,
+                    &scene,
+                    use_bvh,
                     Some(handle),
                     convert::to_core_vec(b.translation()),
-                    synced,
                 ),
                 None => MAX_AGL_M,
             };
             self.agl_buffer.push(agl);
         }
+        self.scene_buffer = scene;
         for (s, agl) in self.slots.iter_mut().flatten().zip(self.agl_buffer.iter()) {
             s.agl = *agl;
             let mut env = Environment {
@@ -842,22 +856,13 @@ impl World {
     }
 }
 
-/// The AGL ray: straight down from `from`, scene colliders only. With `synced` false (colliders
-/// were added or removed since the last rapier step, so the broad phase does not know them yet) it
-/// tests every collider instead of walking the broad phase.
-fn cast_agl(
-    broad_phase: &BroadPhaseBvh,
-    narrow_phase: &NarrowPhase,
-    bodies: &RigidBodySet,
-    colliders: &ColliderSet,
-    exclude: Option<RigidBodyHandle>,
-    from: Vec3,
-    synced: bool,
-) -> Real {
-    if !math::is_finite_vec(&from) {
-        return MAX_AGL_M;
-    }
-    let filter = QueryFilter {
+/// Scenes with at most this many colliders are ray-cast collider by collider, which is faster than
+/// walking a broad phase full of aircraft colliders and gives the same answer.
+pub const AGL_BRUTE_FORCE_MAX_COLLIDERS: usize = 32;
+
+/// The query filter of the AGL rays: everything but the aircraft group (and the excluded body).
+fn agl_filter(exclude: Option<RigidBodyHandle>) -> QueryFilter<'static> {
+    QueryFilter {
         groups: Some(InteractionGroups::new(
             AIRCRAFT_GROUP,
             Group::ALL.difference(AIRCRAFT_GROUP),
@@ -865,17 +870,56 @@ fn cast_agl(
         )),
         exclude_rigid_body: exclude,
         ..Default::default()
-    };
-    let ray = Ray::new(convert::to_rapier_vec(from), Vector::new(0.0, -1.0, 0.0));
-    if !synced {
-        return colliders
+    }
+}
+
+/// Fill `out` with the enabled scene colliders: those an AGL ray may hit.
+fn scene_colliders(bodies: &RigidBodySet, colliders: &ColliderSet, out: &mut Vec<ColliderHandle>) {
+    out.clear();
+    let filter = agl_filter(None);
+    out.extend(
+        colliders
             .iter_enabled()
             .filter(|(h, c)| filter.test(bodies, *h, c))
-            .filter_map(|(_, c)| c.shape().cast_ray(c.position(), &ray, MAX_AGL_M, true))
+            .map(|(h, _)| h),
+    );
+}
+
+/// The AGL ray: straight down from `from`, up to [`MAX_AGL_M`], into the scene colliders only.
+///
+/// `scene` lists the scene colliders ([`scene_colliders`]). With `use_bvh` the ray walks the broad
+/// phase; otherwise it tests the listed colliders one by one: that is the only correct way when
+/// colliders were added since the last rapier step (the broad phase does not know them yet), and
+/// the faster one for a small scene.
+#[allow(clippy::too_many_arguments)]
+fn cast_agl(
+    broad_phase: &BroadPhaseBvh,
+    narrow_phase: &NarrowPhase,
+    bodies: &RigidBodySet,
+    colliders: &ColliderSet,
+    scene: &[ColliderHandle],
+    use_bvh: bool,
+    exclude: Option<RigidBodyHandle>,
+    from: Vec3,
+) -> Real {
+    if !math::is_finite_vec(&from) {
+        return MAX_AGL_M;
+    }
+    let ray = Ray::new(convert::to_rapier_vec(from), Vector::new(0.0, -1.0, 0.0));
+    if !use_bvh {
+        return scene
+            .iter()
+            .filter_map(|h| colliders.get(*h))
+            .filter(|c| exclude.is_none() || c.parent() != exclude)
+            .filter_map(|c| c.shape().cast_ray(c.position(), &ray, MAX_AGL_M, true))
             .fold(MAX_AGL_M, Real::min);
     }
-    let qp =
-        broad_phase.as_query_pipeline(narrow_phase.query_dispatcher(), bodies, colliders, filter);
+    let qp = broad_phase.as_query_pipeline(
+        narrow_phase.query_dispatcher(),
+        bodies,
+        colliders,
+        agl_filter(exclude),
+    );
     match qp.cast_ray(&ray, MAX_AGL_M, true) {
         Some((_, toi)) => toi,
         None => MAX_AGL_M,

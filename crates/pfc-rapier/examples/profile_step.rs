@@ -1,0 +1,99 @@
+//! Step a world of N trainers in trimmed flight, or N bare bodies with the same colliders that get
+//! the same number of impulses, for profiling:
+//! `cargo run --release -p pfc-rapier --example profile_step -- flight|bare N STEPS`.
+//! Under `valgrind --tool=callgrind --collect-atstart=no --toggle-collect='*run_steps*'` the
+//! instruction counts compare the two without timing noise.
+use std::sync::Arc;
+
+use pfc_core::math::Vec3;
+use pfc_rapier::rapier3d::prelude::{
+    ColliderBuilder, Group, InteractionGroups, InteractionTestMode, MassProperties,
+    RigidBodyBuilder, RigidBodyHandle, Vector,
+};
+use pfc_rapier::world::AIRCRAFT_GROUP;
+use pfc_rapier::{World, presets};
+
+fn grid(i: usize, n: usize) -> Vec3 {
+    let side = (n as f64).sqrt().ceil() as usize;
+    Vec3::new((i % side) as f32 * 400.0, 1500.0, (i / side) as f32 * 400.0)
+}
+
+#[inline(never)]
+fn run_steps(w: &mut World, bare: &[RigidBodyHandle], impulses: usize, steps: usize) {
+    let imp = 1043.0 * 9.81 * w.dt() / impulses as f32;
+    for _ in 0..steps {
+        for h in bare {
+            let b = &mut w.bodies[*h];
+            let pose = *b.position();
+            for k in 0..impulses {
+                let p = pose.transform_point(Vector::new(k as f32 * 0.5 - 2.0, 0.0, 0.0));
+                b.apply_impulse_at_point(Vector::new(0.0, imp, 0.0), p, true);
+            }
+        }
+        w.step();
+    }
+}
+
+fn main() {
+    let mut args = std::env::args().skip(1);
+    let mode = args.next().unwrap_or_else(|| "flight".into());
+    let n: usize = args.next().and_then(|a| a.parse().ok()).unwrap_or(64);
+    let steps: usize = args.next().and_then(|a| a.parse().ok()).unwrap_or(2000);
+    let mut w = World::default();
+    let trainer = Arc::new(presets::trainer());
+    let impulses = trainer.panels().len() + 1 + trainer.engine_count();
+    let mut bare = Vec::new();
+    let groups = InteractionGroups::new(
+        AIRCRAFT_GROUP,
+        Group::ALL.difference(AIRCRAFT_GROUP),
+        InteractionTestMode::And,
+    );
+    for i in 0..n {
+        let p = grid(i, n);
+        if mode == "bare" {
+            let d = trainer.def();
+            let mass = MassProperties::new(
+                Vector::ZERO,
+                d.mass,
+                Vector::new(d.inertia[0], d.inertia[1], d.inertia[2]),
+            );
+            let h = w.bodies.insert(
+                RigidBodyBuilder::dynamic()
+                    .translation(Vector::new(p.x, p.y, p.z))
+                    .linvel(Vector::new(0.0, 0.0, -50.0))
+                    .additional_mass_properties(mass)
+                    .can_sleep(false)
+                    .ccd_enabled(true),
+            );
+            for c in &d.colliders {
+                let s = match c.kind {
+                    pfc_core::aircraft::ColliderKind::Ball => ColliderBuilder::ball(c.radius),
+                    _ => ColliderBuilder::cuboid(
+                        c.half_extents[0],
+                        c.half_extents[1],
+                        c.half_extents[2],
+                    ),
+                };
+                let co = s
+                    .translation(Vector::new(c.position[0], c.position[1], c.position[2]))
+                    .density(0.0)
+                    .collision_groups(groups)
+                    .solver_groups(groups);
+                w.colliders.insert_with_parent(co, h, &mut w.bodies);
+            }
+            w.bodies[h].recompute_mass_properties_from_colliders(&w.colliders);
+            bare.push(h);
+        } else {
+            w.spawn_trimmed(trainer.clone(), p, 0.0, 50.0).unwrap();
+        }
+    }
+    w.step();
+    let t = std::time::Instant::now();
+    run_steps(&mut w, &bare, impulses, steps);
+    let e = t.elapsed().as_secs_f64();
+    println!(
+        "{mode} {n}: {:.2} µs per step, {:.3} µs per aircraft",
+        e * 1e6 / steps as f64,
+        e * 1e6 / (steps * n) as f64
+    );
+}
