@@ -136,6 +136,7 @@ pub struct Coefficients {
 /// Lift, drag and moment coefficients at angle of attack `alpha` (rad) and deflection `delta` (rad).
 ///
 /// `delta` is clamped to ±45° ([`MAX_DEFLECTION`]) here, whatever the caller passed.
+#[inline]
 pub fn coefficients(p: &AeroParams, alpha: Real, delta: Real) -> Coefficients {
     let delta = math::clamp(delta, -MAX_DEFLECTION, MAX_DEFLECTION);
     match p.model {
@@ -151,6 +152,7 @@ fn flat_plate_cl(alpha: Real) -> Real {
 }
 
 /// REFERENCE §2.1, steps 4 to 6.
+#[inline]
 fn spec_coefficients(p: &AeroParams, alpha: Real, delta: Real) -> Coefficients {
     let a_eff = alpha + delta * p.flap_fraction;
     let cl = if a_eff >= p.stall_low && a_eff <= p.stall_high {
@@ -396,6 +398,7 @@ pub struct SurfaceForce {
 /// assert!((f.coefficients.cl - 5.5 * a).abs() < 1e-5);
 /// assert!(f.force.y > 0.99 * lift * a.cos());
 /// ```
+#[inline]
 pub fn surface_force(
     p: &AeroParams,
     frame: &SurfaceFrame,

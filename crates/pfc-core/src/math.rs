@@ -127,6 +127,15 @@ pub fn signum(x: Real) -> Real {
 /// An angle in degrees wrapped to `[0, 360)`.
 #[inline]
 pub fn wrap_360(deg: Real) -> Real {
+    // Fast path, same result: `%` (a software fmod) returns x itself for |x| < 360.
+    if deg > -360.0 && deg < 360.0 {
+        return if deg < 0.0 {
+            let d = deg + 360.0;
+            if d >= 360.0 { 0.0 } else { d }
+        } else {
+            deg
+        };
+    }
     let mut d = deg % 360.0;
     if d < 0.0 {
         d += 360.0;

@@ -373,7 +373,10 @@ pub fn step(
         };
         let force = q * sf.force;
         total += force;
-        torque += q * sf.torque;
+        // Only Khan & Nahon panels make a couple; rotating a zero vector gives zero.
+        if sf.torque != Vec3::zeros() {
+            torque += q * sf.torque;
+        }
         out.impulses[i] = Impulse {
             impulse: force * dt,
             point,
