@@ -161,7 +161,7 @@ fn soak_of_100_000_steps_with_random_faults_stays_finite() {
     let mut rng = Rng(0x5eed_1234_abcd_0001);
     let mut faults = 0;
     for k in 0..100_000 {
-        if rng.next() % 500 == 0 {
+        if rng.next().is_multiple_of(500) {
             faults += 1;
             let mut b = w.body_state(id).unwrap();
             match rng.next() % 7 {
@@ -186,7 +186,7 @@ fn soak_of_100_000_steps_with_random_faults_stays_finite() {
             let c = ControlInputs {
                 pitch: 2.0 * rng.unit() - 1.0,
                 roll: 2.0 * rng.unit() - 1.0,
-                yaw: if rng.next() % 10 == 0 {
+                yaw: if rng.next().is_multiple_of(10) {
                     Real::NAN
                 } else {
                     rng.unit() - 0.5

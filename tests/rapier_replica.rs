@@ -97,7 +97,7 @@ fn debug_lines_show_forces_extents_axes_wind_and_flight_path() {
     let count = |c: [f32; 4]| lines.iter().filter(|l| l.color == c).count();
     use pfc::rapier::debug::*;
     assert_eq!(count(MAGENTA), 4 * panels);
-    assert!(count(GREEN) >= 4 + 1, "force arrows and the right axis");
+    assert!(count(GREEN) > 4, "force arrows and the right axis");
     assert_eq!(count(RED), 1);
     assert_eq!(count(BLUE), 1);
     assert_eq!(count(CYAN), 1);

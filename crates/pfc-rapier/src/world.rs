@@ -343,9 +343,12 @@ impl World {
     pub fn new(config: WorldConfig) -> Self {
         let mut config = config;
         config.substeps = config.substeps.max(1);
-        let mut params = IntegrationParameters::default();
-        params.dt = config.dt / config.substeps as Real;
-        params.normalized_max_linear_velocity = Real::MAX;
+        let params = IntegrationParameters {
+            dt: config.dt / config.substeps as Real,
+            // Lift rapier's 400 m/s cap: pfc's guards set the limits (600 m/s body speed).
+            normalized_max_linear_velocity: Real::MAX,
+            ..Default::default()
+        };
         let mut world = Self {
             bodies: RigidBodySet::new(),
             colliders: ColliderSet::new(),
