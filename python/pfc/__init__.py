@@ -17,6 +17,7 @@ True
 from __future__ import annotations
 
 from ._pfc import (
+    CONTROL_COLUMNS,
     OBSERVATION_COLUMNS,
     SIGNAL_UNITS,
     AircraftFileError,
@@ -43,6 +44,7 @@ from ._pfc import (
 )
 
 __all__ = [
+    "CONTROL_COLUMNS",
     "OBSERVATION_COLUMNS",
     "SIGNAL_UNITS",
     "AircraftFileError",

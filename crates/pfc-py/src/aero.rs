@@ -7,6 +7,7 @@ use pfc_core::math;
 use pyo3::prelude::*;
 use pyo3::types::PyString;
 
+use crate::arrays;
 use crate::definition;
 use crate::error::{Error, Result, guard};
 
@@ -93,13 +94,13 @@ pub fn surface_coefficients<'py>(
         if !deflection_deg.is_finite() {
             return Err(Error::argument(
                 "deflection_deg",
-                format!("must be finite, got {deflection_deg}"),
+                format!("must be finite, got {}", arrays::py_float(deflection_deg)),
             ));
         }
         if let Some(bad) = alpha.iter().find(|a| !a.is_finite()) {
             return Err(Error::argument(
                 "alpha_deg",
-                format!("must be finite, got {bad}"),
+                format!("must be finite, got {}", arrays::py_float(*bad)),
             ));
         }
         let (def, _) = definition::aircraft(aircraft)?;

@@ -10,12 +10,26 @@ use pyo3::prelude::*;
 
 use crate::error::{Error, Result};
 
+/// A float as Python prints it: `nan`, `inf`, `-1.0`, `0.1`.
+pub fn py_float(v: f64) -> String {
+    if v.is_nan() {
+        "nan".into()
+    } else if v.is_infinite() {
+        if v > 0.0 { "inf".into() } else { "-inf".into() }
+    } else {
+        format!("{v:?}")
+    }
+}
+
 /// A finite float argument as the core's scalar.
 pub fn finite(name: &str, v: f64) -> Result<Real> {
     if v.is_finite() {
         Ok(v as Real)
     } else {
-        Err(Error::argument(name, format!("must be finite, got {v}")))
+        Err(Error::argument(
+            name,
+            format!("must be finite, got {}", py_float(v)),
+        ))
     }
 }
 
@@ -46,7 +60,7 @@ pub fn floats<const N: usize>(name: &str, obj: &Bound<'_, PyAny>) -> Result<[f64
         if !v.is_finite() {
             return Err(Error::argument(
                 format!("{name}[{i}]"),
-                format!("must be finite, got {v}"),
+                format!("must be finite, got {}", py_float(*v)),
             ));
         }
         out[i] = *v;
@@ -136,7 +150,7 @@ pub fn check_finite(name: &str, values: &[f32], k: usize) -> Result<()> {
         None => Ok(()),
         Some(i) => Err(Error::argument(
             format!("{name}[{}, {}]", i / k, i % k),
-            format!("must be finite, got {}", values[i]),
+            format!("must be finite, got {}", py_float(f64::from(values[i]))),
         )),
     }
 }

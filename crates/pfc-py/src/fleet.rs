@@ -292,7 +292,8 @@ impl Fleet {
 #[pymethods]
 impl Fleet {
     #[new]
-    #[pyo3(signature = (aircraft=None, n=1024, *, dt=1.0/120.0, seed=0, threads=None, wind=None))]
+    #[pyo3(signature = (aircraft=None, n=1024, *, dt=1.0/120.0, seed=0, threads=None, wind=None),
+           text_signature = "(aircraft='trainer', n=1024, *, dt=0.008333333333333333, seed=0, threads=None, wind=None)")]
     fn new(
         py: Python<'_>,
         aircraft: Option<&Bound<'_, PyAny>>,

@@ -36,7 +36,10 @@ pub fn dt_arg(dt: f64) -> Result<Real> {
     } else {
         Err(Error::argument(
             "dt",
-            format!("must be a step in (0, {MAX_DT}] s, got {dt}"),
+            format!(
+                "must be a step in (0, {MAX_DT}] s, got {}",
+                arrays::py_float(dt)
+            ),
         ))
     }
 }

@@ -181,7 +181,8 @@ pub fn lines_to_arrays<'py>(
 #[pymethods]
 impl Sim {
     #[new]
-    #[pyo3(signature = (aircraft=None, *, seed=0, dt=1.0/120.0, wind=None))]
+    #[pyo3(signature = (aircraft=None, *, seed=0, dt=1.0/120.0, wind=None),
+           text_signature = "(aircraft='trainer', *, seed=0, dt=0.008333333333333333, wind=None)")]
     fn new(
         py: Python<'_>,
         aircraft: Option<&Bound<'_, PyAny>>,
@@ -214,7 +215,8 @@ impl Sim {
 
     /// Add an aircraft (on the runway at rest, or where `position`/`velocity`/`attitude` say);
     /// returns its index.
-    #[pyo3(signature = (aircraft=None, *, position=None, velocity=None, attitude=None, angular_velocity=None))]
+    #[pyo3(signature = (aircraft=None, *, position=None, velocity=None, attitude=None, angular_velocity=None),
+           text_signature = "($self, aircraft='trainer', *, position=None, velocity=None, attitude=None, angular_velocity=None)")]
     fn add_aircraft(
         &mut self,
         aircraft: Option<&Bound<'_, PyAny>>,
@@ -365,7 +367,11 @@ impl Sim {
     fn run(&mut self, py: Python<'_>, seconds: f64) -> PyResult<()> {
         let s = arrays::finite("seconds", seconds)?;
         if s < 0.0 {
-            return Err(Error::argument("seconds", format!("must be >= 0, got {seconds}")).into());
+            return Err(Error::argument(
+                "seconds",
+                format!("must be >= 0, got {}", arrays::py_float(seconds)),
+            )
+            .into());
         }
         let n = (seconds / self.dt as f64).round() as u64;
         self.run_steps(py, n)

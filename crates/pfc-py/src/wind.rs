@@ -74,7 +74,10 @@ fn vec3_of(obj: &Bound<'_, PyAny>) -> std::result::Result<Vec3, String> {
         return Err(describe(obj));
     }
     if let Some(bad) = v.iter().find(|x| !x.is_finite()) {
-        return Err(format!("a non-finite component {bad}"));
+        return Err(format!(
+            "a non-finite component {}",
+            crate::arrays::py_float(*bad)
+        ));
     }
     Ok(Vec3::new(v[0] as Real, v[1] as Real, v[2] as Real))
 }
@@ -185,11 +188,8 @@ pub fn take_error(slot: &ErrorSlot) -> Option<PyErr> {
 /// "east"); a westerly (270) blows toward +X.
 #[pyfunction]
 pub fn wind_from(speed: f64, from_deg: f64) -> PyResult<(f64, f64, f64)> {
-    for (name, v) in [("speed", speed), ("from_deg", from_deg)] {
-        if !v.is_finite() {
-            return Err(Error::argument(name, format!("must be finite, got {v}")).into());
-        }
-    }
+    crate::arrays::finite("speed", speed)?;
+    crate::arrays::finite("from_deg", from_deg)?;
     let w = ConstantWind::from_direction(speed as Real, from_deg as Real).0;
     Ok((w.x as f64, w.y as f64, w.z as f64))
 }

@@ -1,0 +1,324 @@
+"""Type stubs of the native module ``pfc._pfc`` (checked by ``python -m mypy.stubtest pfc``).
+
+Frames: world +Y up (gravity -Y), heading 0 along -Z, 90 along +X; body +X right, +Y up,
+-Z forward. Quaternions are ``(x, y, z, w)``, scalar last, body to world. SI units unless a
+name says otherwise; signal units are in ``SIGNAL_UNITS``.
+"""
+
+import os
+from collections.abc import Callable, Mapping, Sequence
+from typing import Any, Final, Protocol, Union, final
+
+import numpy as np
+import numpy.typing as npt
+
+__all__ = [
+    "PfcError",
+    "DefinitionError",
+    "PresetError",
+    "AircraftFileError",
+    "ArgumentError",
+    "ShapeError",
+    "AircraftIndexError",
+    "WindError",
+    "SnapshotError",
+    "TrimError",
+    "InternalError",
+    "Sim",
+    "Fleet",
+    "Snapshot",
+    "Pilot",
+    "aircraft_definition",
+    "presets",
+    "surface_coefficients",
+    "wind_from",
+    "attitude",
+    "OBSERVATION_COLUMNS",
+    "CONTROL_COLUMNS",
+    "SIGNAL_UNITS",
+    "__version__",
+]
+
+__version__: Final[str]
+
+#: Signal name -> unit ("km/h", "m", "m/s", "g", "deg", "1" = dimensionless fraction). The
+#: per-engine signals appear as the templates "EngineRPM_n" and "PropellerAngle_n".
+SIGNAL_UNITS: Final[dict[str, str]]
+#: Columns of ``Fleet.observations``: x y z (m), vx vy vz (m/s), qx qy qz qw, wx wy wz (rad/s).
+OBSERVATION_COLUMNS: Final[tuple[str, ...]]
+#: Columns of ``Fleet.controls``: pitch, roll, yaw, throttle, flaps.
+CONTROL_COLUMNS: Final[tuple[str, ...]]
+
+_Vector = Union[Sequence[float], npt.ArrayLike]
+
+class _WindObject(Protocol):
+    def wind(self, position: npt.NDArray[np.float64], time: float, /) -> _Vector: ...
+
+#: A preset name, a path to a TOML file, or a dict of the same schema.
+_AircraftLike = Union[str, os.PathLike[str], Mapping[str, Any]]
+#: None (calm), a constant vector (m/s, world frame), a callable (position, time) -> vector,
+#: or an object with a wind(position, time) method.
+_WindLike = Union[
+    None,
+    _Vector,
+    Callable[[npt.NDArray[np.float64], float], _Vector],
+    _WindObject,
+]
+
+# ---------------------------------------------------------------------------------------------
+# Errors
+# ---------------------------------------------------------------------------------------------
+
+class PfcError(Exception):
+    """Base class of every error pfc raises."""
+
+class DefinitionError(PfcError, ValueError):
+    """An aircraft definition that cannot fly."""
+
+    path: str
+    reason: str
+    file: str | None
+
+class PresetError(PfcError, LookupError):
+    """An unknown preset name."""
+
+    name: str
+    valid: tuple[str, ...]
+
+class AircraftFileError(PfcError, OSError):
+    """An aircraft file that cannot be read."""
+
+    file: str
+
+class ArgumentError(PfcError, ValueError):
+    """A bad argument value."""
+
+    argument: str
+
+class ShapeError(ArgumentError):
+    """An array of the wrong shape or dtype."""
+
+    expected: str
+    got: str
+
+class AircraftIndexError(ArgumentError, IndexError):
+    """No aircraft with that index."""
+
+class WindError(PfcError, ValueError):
+    """A bad wind argument or a wind callable that returned something other than 3 floats."""
+
+class SnapshotError(PfcError, ValueError):
+    """A snapshot that does not fit this simulation."""
+
+class TrimError(PfcError, RuntimeError):
+    """No trimmed level flight found."""
+
+class InternalError(PfcError, RuntimeError):
+    """A bug in pfc: a caught Rust panic."""
+
+# ---------------------------------------------------------------------------------------------
+# Functions
+# ---------------------------------------------------------------------------------------------
+
+def presets() -> list[str]:
+    """The names of the built-in aircraft, the default ("trainer") first."""
+
+def aircraft_definition(aircraft: _AircraftLike) -> dict[str, Any]:
+    """The full, validated definition (every default filled in) as a dict of the TOML schema."""
+
+def surface_coefficients(
+    aircraft: _AircraftLike,
+    surface: str | int,
+    alpha_deg: npt.ArrayLike,
+    *,
+    model: str | None = None,
+    deflection_deg: float = 0.0,
+) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64], npt.NDArray[np.float64]]:
+    """(cl, cd, cm) of one surface at each angle of attack (1-D float64 arrays).
+
+    ``model`` is None (the surface's own), "spec" or "khan_nahon".
+    """
+
+def wind_from(speed: float, from_deg: float) -> tuple[float, float, float]:
+    """The wind vector (m/s, world) of ``speed`` m/s blowing from compass ``from_deg``."""
+
+def attitude(
+    heading_deg: float = 0.0, pitch_deg: float = 0.0, bank_deg: float = 0.0
+) -> tuple[float, float, float, float]:
+    """The quaternion (x, y, z, w) of a heading, pitch and bank (deg)."""
+
+# ---------------------------------------------------------------------------------------------
+# Classes
+# ---------------------------------------------------------------------------------------------
+
+@final
+class Snapshot:
+    """The exact state of a Sim or a Fleet; restore it with ``restore``."""
+
+    @property
+    def time(self) -> float: ...
+    @property
+    def steps(self) -> int: ...
+
+@final
+class Sim:
+    """One world with a ground and runway, one aircraft or more, and a wind."""
+
+    def __new__(
+        cls,
+        aircraft: _AircraftLike = "trainer",
+        *,
+        seed: int = 0,
+        dt: float = ...,
+        wind: _WindLike = None,
+    ) -> Sim: ...
+    def add_aircraft(
+        self,
+        aircraft: _AircraftLike = "trainer",
+        *,
+        position: _Vector | None = None,
+        velocity: _Vector | None = None,
+        attitude: _Vector | None = None,
+        angular_velocity: _Vector | None = None,
+    ) -> int: ...
+    @property
+    def aircraft_count(self) -> int: ...
+    @property
+    def dt(self) -> float: ...
+    @property
+    def seed(self) -> int: ...
+    @property
+    def time(self) -> float: ...
+    @property
+    def steps(self) -> int: ...
+    def set_controls(
+        self,
+        *,
+        pitch: float | None = None,
+        roll: float | None = None,
+        yaw: float | None = None,
+        throttle: float | None = None,
+        flaps: float | None = None,
+        aircraft: int = 0,
+    ) -> None: ...
+    def get_controls(self, aircraft: int = 0) -> dict[str, float]: ...
+    @property
+    def controls(self) -> dict[str, float]: ...
+    def set_health(
+        self,
+        *,
+        hull: float | None = None,
+        destroyed: bool | None = None,
+        failed_engines: Sequence[int] | None = None,
+        aircraft: int = 0,
+    ) -> None: ...
+    def get_health(self, aircraft: int = 0) -> dict[str, Any]: ...
+    def step(self, n: int = 1) -> None: ...
+    def run(self, seconds: float) -> None: ...
+    def get_signals(self, aircraft: int = 0) -> dict[str, float]: ...
+    @property
+    def signals(self) -> dict[str, float]: ...
+    @property
+    def signal_units(self) -> dict[str, str]: ...
+    def get_state(self, aircraft: int = 0) -> dict[str, npt.NDArray[np.float64]]: ...
+    @property
+    def state(self) -> dict[str, npt.NDArray[np.float64]]: ...
+    def set_state(
+        self,
+        *,
+        position: _Vector | None = None,
+        velocity: _Vector | None = None,
+        attitude: _Vector | None = None,
+        angular_velocity: _Vector | None = None,
+        aircraft: int = 0,
+    ) -> None: ...
+    def get_surfaces(self, aircraft: int = 0) -> list[dict[str, Any]]: ...
+    @property
+    def surfaces(self) -> list[dict[str, Any]]: ...
+    def debug_lines(
+        self, aircraft: int | None = None
+    ) -> tuple[npt.NDArray[np.float32], npt.NDArray[np.float32]]: ...
+    def trim(
+        self, airspeed: float = 50.0, altitude: float = 1000.0, *, aircraft: int = 0
+    ) -> dict[str, float]: ...
+    def reset(self, *, seed: int | None = None) -> None: ...
+    def snapshot(self) -> Snapshot: ...
+    def restore(self, snapshot: Snapshot) -> None: ...
+    def definition(self, aircraft: int = 0) -> dict[str, Any]: ...
+
+@final
+class Fleet:
+    """N aircraft of one type, stepped together on every core."""
+
+    def __new__(
+        cls,
+        aircraft: _AircraftLike = "trainer",
+        n: int = 1024,
+        *,
+        dt: float = ...,
+        seed: int = 0,
+        threads: int | None = None,
+        wind: _Vector | None = None,
+    ) -> Fleet: ...
+    def step(self, controls: npt.NDArray[np.float32] | None = None, n: int = 1) -> None: ...
+    def trim(self, airspeed: float = 50.0, altitude: float = 1000.0) -> dict[str, float]: ...
+    def reset(self, indices: npt.ArrayLike | None = None, *, seed: int | None = None) -> None: ...
+    def set_state(
+        self,
+        *,
+        position: npt.ArrayLike | None = None,
+        velocity: npt.ArrayLike | None = None,
+        attitude: npt.ArrayLike | None = None,
+        angular_velocity: npt.ArrayLike | None = None,
+        indices: npt.ArrayLike | None = None,
+    ) -> None: ...
+    def snapshot(self) -> Snapshot: ...
+    def restore(self, snapshot: Snapshot) -> None: ...
+    @property
+    def controls(self) -> npt.NDArray[np.float32]: ...
+    @property
+    def observations(self) -> npt.NDArray[np.float32]: ...
+    @property
+    def signal_array(self) -> npt.NDArray[np.float32]: ...
+    @property
+    def signals(self) -> dict[str, npt.NDArray[np.float32]]: ...
+    @property
+    def signal_columns(self) -> tuple[str, ...]: ...
+    @property
+    def signal_units(self) -> dict[str, str]: ...
+    @property
+    def spawn_positions(self) -> npt.NDArray[np.float32]: ...
+    @property
+    def n(self) -> int: ...
+    def __len__(self) -> int: ...
+    @property
+    def dt(self) -> float: ...
+    @property
+    def seed(self) -> int: ...
+    @property
+    def threads(self) -> int: ...
+    @property
+    def time(self) -> float: ...
+    @property
+    def steps(self) -> int: ...
+    def definition(self) -> dict[str, Any]: ...
+
+@final
+class Pilot:
+    """pfc-rapier's scripted mission: takeoff, climb, turn, cruise."""
+
+    def __new__(
+        cls,
+        *,
+        target_altitude: float = 300.0,
+        turn_deg: float = 180.0,
+        turn_bank_deg: float = 25.0,
+        climb_pitch_deg: float = 8.0,
+        rotate_speed_kmh: float = 100.0,
+        cruise_speed_kmh: float = 180.0,
+    ) -> Pilot: ...
+    def fly(self, sim: Sim, aircraft: int = 0) -> dict[str, float]: ...
+    @property
+    def phase(self) -> str: ...
+    @property
+    def turned_deg(self) -> float: ...
