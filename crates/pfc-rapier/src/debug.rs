@@ -17,11 +17,20 @@
 //! # With rapier's debug renderer
 //!
 //! rapier's `DebugRenderPipeline` (feature `debug-render` of rapier3d) draws colliders through your
-//! `DebugRenderBackend`. Draw pfc's lines with the same backend after it, e.g.
-//! `backend.draw_line(DebugRenderObject::Other, Vector::from(l.a), Vector::from(l.b), l.color)`
-//! for each [`DebugLine`] — rapier's colours are `[f32; 4]` too (note: rapier's are HSLA; convert
-//! [`DebugLine::color`], which is RGBA, if your backend expects HSLA). In Bevy, feed them to
-//! `Gizmos::line`.
+//! `DebugRenderBackend`. Draw pfc's lines through the same backend after it, tagged with the
+//! aircraft's body; rapier's colours are HSLA, so convert with [`DebugLine::color_hsla`]:
+//!
+//! ```ignore
+//! let mut lines = Vec::new();
+//! world.debug_lines(id, &mut lines)?;
+//! let handle = world.body_handle(id)?;
+//! for l in &lines {
+//!     let object = DebugRenderObject::RigidBody(handle, &world.bodies[handle]);
+//!     backend.draw_line(object, Vector::from(l.a), Vector::from(l.b), l.color_hsla());
+//! }
+//! ```
+//!
+//! In Bevy, feed them to `Gizmos::line` with [`DebugLine::color`] (linear RGBA).
 
 use pfc_core::math::{Real, Vec3};
 use rapier3d::prelude::RigidBody;
@@ -67,6 +76,12 @@ pub struct DebugLine {
 }
 
 impl DebugLine {
+    /// The colour as rapier's debug renderer takes it: `[hue 0..360 deg, saturation, lightness,
+    /// alpha]`.
+    pub fn color_hsla(&self) -> [Real; 4] {
+        rgba_to_hsla(self.color)
+    }
+
     fn new(a: Vec3, b: Vec3, color: [Real; 4]) -> Self {
         Self {
             a: convert::to_array(a),
@@ -117,4 +132,31 @@ pub fn flight_lines(flight: &FlightBody, body: &RigidBody, out: &mut Vec<DebugLi
             WHITE,
         ));
     }
+}
+
+/// RGBA (components in [0, 1]) to HSLA (hue in degrees, 0..360; the rest in [0, 1]).
+///
+/// ```
+/// use pfc_rapier::debug::{GREEN, MAGENTA, rgba_to_hsla};
+/// assert_eq!(rgba_to_hsla(GREEN), [120.0, 1.0, 0.5, 1.0]);
+/// assert_eq!(rgba_to_hsla(MAGENTA), [300.0, 1.0, 0.5, 1.0]);
+/// ```
+pub fn rgba_to_hsla(c: [Real; 4]) -> [Real; 4] {
+    let [r, g, b, a] = c;
+    let max = r.max(g).max(b);
+    let min = r.min(g).min(b);
+    let l = 0.5 * (max + min);
+    let d = max - min;
+    if d <= 0.0 {
+        return [0.0, 0.0, l, a];
+    }
+    let s = d / (1.0 - (2.0 * l - 1.0).abs());
+    let h = if max == r {
+        60.0 * ((g - b) / d).rem_euclid(6.0)
+    } else if max == g {
+        60.0 * ((b - r) / d + 2.0)
+    } else {
+        60.0 * ((r - g) / d + 4.0)
+    };
+    [h, s, l, a]
 }

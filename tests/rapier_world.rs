@@ -1,0 +1,140 @@
+//! The world: AGL over terrain, aircraft that do not collide, substeps, the frame accumulator, ids.
+
+use pfc::prelude::*;
+use pfc::rapier::rapier3d::prelude::{ColliderBuilder, Vector};
+use pfc::rapier::world::{MAX_AGL_M, default_gust_seed, gear_height};
+use pfc::rapier::{AircraftId, AircraftPose, Error, Ground, Spawn, World, WorldConfig, presets};
+
+#[test]
+fn agl_sees_terrain_under_the_aircraft_but_not_other_aircraft() {
+    let mut w = World::default();
+    let high = w.add_aircraft(
+        presets::trainer(),
+        AircraftPose::at(Vec3::new(0.0, 500.0, 0.0)),
+        Vec3::zeros(),
+    );
+    // A wingman 100 m straight below.
+    w.add_aircraft(
+        presets::trainer(),
+        AircraftPose::at(Vec3::new(0.0, 400.0, 0.0)),
+        Vec3::zeros(),
+    );
+    w.step();
+    assert!(
+        (w.agl(high).unwrap() - 500.0).abs() < 0.01,
+        "{}",
+        w.agl(high).unwrap()
+    );
+    // A 120 m hill appears below, 20 m across.
+    w.colliders.insert(
+        ColliderBuilder::cuboid(10.0, 60.0, 10.0).translation(Vector::new(0.0, 60.0, -3.0)),
+    );
+    w.step();
+    let agl = w.agl(high).unwrap();
+    let y = w.body_state(high).unwrap().position.y;
+    assert!(
+        (agl - (y - 120.0)).abs() < 0.01,
+        "AGL {agl} at {y} m over a 120 m hill"
+    );
+    // Many more scene colliders: the broad-phase path gives the same answer.
+    for k in 0..40 {
+        w.colliders
+            .insert(ColliderBuilder::ball(1.0).translation(Vector::new(
+                1000.0 + 10.0 * k as Real,
+                1.0,
+                0.0,
+            )));
+    }
+    w.step();
+    w.step();
+    let y = w.body_state(high).unwrap().position.y;
+    assert!((w.agl(high).unwrap() - (y - 120.0)).abs() < 0.01);
+    assert!((w.height_above_ground(Vec3::new(500.0, 30.0, 500.0)) - 30.0).abs() < 1e-3);
+    let empty = World::new(WorldConfig {
+        ground: Ground::None,
+        ..Default::default()
+    });
+    assert_eq!(
+        empty.height_above_ground(Vec3::new(0.0, 30.0, 0.0)),
+        MAX_AGL_M
+    );
+}
+
+#[test]
+fn aircraft_pass_through_each_other_but_stand_on_the_ground() {
+    let trainer = presets::trainer();
+    let g = gear_height(&trainer);
+    let mut w = World::default();
+    let a = w.spawn(trainer.clone(), &Spawn::on_runway(g));
+    let b = w.spawn(trainer, &Spawn::on_runway(g));
+    for _ in 0..240 {
+        w.step();
+    }
+    let (pa, pb) = (
+        w.body_state(a).unwrap().position,
+        w.body_state(b).unwrap().position,
+    );
+    assert_eq!(
+        pa, pb,
+        "two aircraft in the same place pushed each other apart"
+    );
+    assert!((pa.y - g).abs() < 0.05);
+}
+
+#[test]
+fn substeps_and_the_frame_accumulator_keep_time() {
+    let mut w = World::new(WorldConfig {
+        dt: 1.0 / 60.0,
+        substeps: 4,
+        ..Default::default()
+    });
+    let (id, _) = w
+        .spawn_trimmed(presets::trainer(), Vec3::new(0.0, 800.0, 0.0), 90.0, 50.0)
+        .unwrap();
+    assert_eq!(w.integration_parameters.dt, 1.0 / 240.0);
+    assert_eq!(w.advance(0.1), 6);
+    assert_eq!(w.steps(), 6);
+    assert_eq!(w.advance(0.01), 0);
+    assert_eq!(w.advance(0.01), 1);
+    for _ in 0..60 * 20 {
+        w.step();
+    }
+    assert!((w.time() - 1207.0 / 60.0).abs() < 1e-4, "time {}", w.time());
+    let s = w.signals(id).unwrap();
+    assert!(
+        (s.altitude_m - 800.0).abs() < 5.0 && (s.heading_deg - 90.0).abs() < 1.0,
+        "{s:?}"
+    );
+}
+
+#[test]
+fn ids_gust_seeds_and_removal() {
+    let mut w = World::new(WorldConfig {
+        seed: 3,
+        ..Default::default()
+    });
+    let pose = AircraftPose::at(Vec3::new(0.0, 300.0, 0.0));
+    let a = w.add_aircraft(presets::trainer(), pose, Vec3::zeros());
+    let b = w.spawn(presets::trainer(), &Spawn::new(pose).gust_seed(1.25));
+    assert_eq!((a, b), (AircraftId(0), AircraftId(1)));
+    assert_eq!(
+        w.flight(a).unwrap().state().wind.gust_seed,
+        default_gust_seed(3, 0)
+    );
+    assert_ne!(default_gust_seed(3, 0), default_gust_seed(3, 1));
+    assert_ne!(default_gust_seed(3, 0), default_gust_seed(4, 0));
+    assert_eq!(w.flight(b).unwrap().state().wind.gust_seed, 1.25);
+    w.remove_aircraft(a).unwrap();
+    assert_eq!(w.aircraft_count(), 1);
+    assert_eq!(w.aircraft_ids().collect::<Vec<_>>(), vec![b]);
+    assert!(matches!(
+        w.signals(a),
+        Err(Error::UnknownAircraft(AircraftId(0)))
+    ));
+    assert_eq!(
+        w.remove_aircraft(a).unwrap_err().to_string(),
+        "no aircraft 0 in this world"
+    );
+    assert_eq!(w.bodies.len(), 1);
+    w.step();
+}
