@@ -19,7 +19,10 @@ fn bench_surface(c: &mut Criterion) {
     // 5° angle of attack at 50 m/s, with a little sideslip, and 3° of deflection.
     let a = rad(5.0);
     let flow = Vec3::new(1.0, -a.sin() * 50.0, -a.cos() * 50.0);
-    for (name, model) in [("spec", LiftModel::Spec), ("khan_nahon", LiftModel::KhanNahon)] {
+    for (name, model) in [
+        ("spec", LiftModel::Spec),
+        ("khan_nahon", LiftModel::KhanNahon),
+    ] {
         let p = AeroParams {
             flap_fraction: 0.25,
             ..AeroParams::reference(model)
