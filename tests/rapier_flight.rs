@@ -359,3 +359,37 @@ fn a_twin_with_a_failed_engine_yaws_toward_the_dead_engine() {
         assert!(w.signals(id).unwrap().engine_rpm[failed.trailing_zeros() as usize] < 0.9);
     }
 }
+
+#[test]
+fn the_glider_glides_flatter_than_the_trainer() {
+    let ratio = |name: &str, v: Real| {
+        let mut def = presets::load_def(name).unwrap();
+        def.wind.gust_intensity = 0.0;
+        let mut w = World::default();
+        let id = w.spawn(
+            def.validate().unwrap(),
+            &Spawn::new(AircraftPose::from_attitude(
+                Vec3::new(0.0, 1500.0, 0.0),
+                0.0,
+                0.0,
+                0.0,
+            ))
+            .forward_speed(v),
+        );
+        // Hands off, idle: the aircraft settles on its own trimmed glide; then average a minute.
+        steps(&mut w, 60 * HZ);
+        let p0 = w.body_state(id).unwrap().position;
+        steps(&mut w, 60 * HZ);
+        let p1 = w.body_state(id).unwrap().position;
+        let d = p1 - p0;
+        assert!(d.y < 0.0, "{name} does not descend");
+        (d.x * d.x + d.z * d.z).sqrt() / -d.y
+    };
+    let (glider, trainer) = (ratio("glider", 30.0), ratio("trainer", 40.0));
+    println!("glide ratios: glider {glider:.1}, trainer {trainer:.1}");
+    assert!(glider > 18.0, "glider glide ratio {glider}");
+    assert!(
+        (6.0..12.0).contains(&trainer),
+        "trainer glide ratio {trainer}"
+    );
+}

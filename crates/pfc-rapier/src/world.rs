@@ -949,3 +949,27 @@ impl Fnv {
         self.u64(u64::from(x.to_bits()));
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn worlds_and_snapshots_can_move_between_threads() {
+        fn send<T: Send>() {}
+        send::<World>();
+        send::<crate::WorldSnapshot>();
+        send::<FlightBody>();
+    }
+
+    #[test]
+    fn attitude_matches_the_signal_conventions() {
+        let q = attitude(90.0, 10.0, 20.0);
+        let fwd = q * -Vec3::z();
+        let right = q * Vec3::x();
+        let up = q * Vec3::y();
+        assert!((math::deg(math::atan2(fwd.x, -fwd.z)) - 90.0).abs() < 1e-4);
+        assert!((math::deg(math::asin(fwd.y)) - 10.0).abs() < 1e-4);
+        assert!((math::deg(math::atan2(-right.y, up.y)) - 20.0).abs() < 1e-4);
+    }
+}
