@@ -72,7 +72,7 @@ def _progress(total: float, enabled: bool) -> Any | None:
     if not enabled:
         return None
     try:
-        from tqdm import tqdm
+        from tqdm import tqdm  # type: ignore[import-untyped,unused-ignore]
     except ImportError:
         return None
     return tqdm(total=total, unit="sim s", desc="pfc fly", file=sys.stderr, leave=False)
@@ -305,7 +305,7 @@ def plot_polar(path: Path, p: dict[str, Any], title: str) -> bool:
 
 def _cmd_polar(args: argparse.Namespace) -> int:
     surface: str | int | None = args.surface
-    if surface is not None and surface.lstrip("-").isdigit():
+    if isinstance(surface, str) and surface.lstrip("-").isdigit():
         surface = int(surface)
     p = polar(args.aircraft, surface, args.deflection)
     ref = naca0015()

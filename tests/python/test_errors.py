@@ -104,13 +104,13 @@ def test_wrong_aircraft_type() -> None:
 def test_fleet_controls_shape_and_dtype() -> None:
     fleet = pfc.Fleet(n=1024)
     with pytest.raises(pfc.ShapeError) as e:
-        fleet.step(np.zeros((1024, 4)))
+        fleet.step(np.zeros((1024, 4)))  # type: ignore[arg-type]
     assert str(e.value) == (
         "controls: expected float32 array of shape (1024, 5), got float64 (1024, 4)"
     )
     assert e.value.argument == "controls"
     with pytest.raises(pfc.ShapeError) as e:
-        fleet.step(np.zeros((1024, 5)))
+        fleet.step(np.zeros((1024, 5)))  # type: ignore[arg-type]
     assert "got float64 (1024, 5)" in str(e.value)
     with pytest.raises(pfc.ShapeError):
         fleet.step(np.zeros((3, 5), dtype=np.float32))

@@ -21,8 +21,8 @@ def rotate(q: np.ndarray, v: tuple[float, float, float]) -> np.ndarray:
     """Rotate v by the quaternion q = (x, y, z, w)."""
     x, y, z, w = q
     u = np.array([x, y, z])
-    v = np.asarray(v, dtype=np.float64)
-    return v + 2.0 * np.cross(u, np.cross(u, v) + w * v)
+    a = np.asarray(v, dtype=np.float64)
+    return a + 2.0 * np.cross(u, np.cross(u, a) + w * a)
 
 
 def test_signal_names_and_units() -> None:
