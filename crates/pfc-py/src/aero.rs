@@ -65,13 +65,19 @@ fn surface_index(
     ))
 }
 
+/// `(cl, cd, cm)`, float64 arrays.
+pub type CoefficientArrays<'py> = (
+    Bound<'py, PyArray1<f64>>,
+    Bound<'py, PyArray1<f64>>,
+    Bound<'py, PyArray1<f64>>,
+);
+
 /// `surface_coefficients(aircraft, surface, alpha_deg, *, model=None, deflection_deg=0.0)`.
 ///
-/// Returns `(cl, cd, cm)`, three float64 arrays the shape of `alpha_deg`. `model=None` uses the
+/// Returns `(cl, cd, cm)`, three 1-D float64 arrays, one value per angle of `alpha_deg`. `model=None` uses the
 /// surface's own lift model; `"spec"` or `"khan_nahon"` overrides it.
 #[pyfunction]
 #[pyo3(signature = (aircraft, surface, alpha_deg, *, model=None, deflection_deg=0.0))]
-#[allow(clippy::type_complexity)]
 pub fn surface_coefficients<'py>(
     py: Python<'py>,
     aircraft: &Bound<'py, PyAny>,
@@ -79,11 +85,7 @@ pub fn surface_coefficients<'py>(
     alpha_deg: &Bound<'py, PyAny>,
     model: Option<&str>,
     deflection_deg: f64,
-) -> PyResult<(
-    Bound<'py, PyArray1<f64>>,
-    Bound<'py, PyArray1<f64>>,
-    Bound<'py, PyArray1<f64>>,
-)> {
+) -> PyResult<CoefficientArrays<'py>> {
     let np = py.import("numpy")?;
     let alpha = np
         .call_method1("asarray", (alpha_deg, "float64"))?

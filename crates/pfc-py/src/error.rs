@@ -310,7 +310,7 @@ fn build(py: Python<'_>) -> PyResult<Classes> {
         py,
         "ShapeError",
         "An array of the wrong shape or dtype; `expected` and `got` describe both.",
-        &[argument_b.clone()],
+        std::slice::from_ref(&argument_b),
         &[("expected", s("")?), ("got", s("")?)],
     )?;
     let aircraft_index = make_class(

@@ -13,7 +13,7 @@
 //! | `controls` | [N, 5] | pitch, roll, yaw, throttle, flaps: the commands in force (writable) |
 //! | `observations` | [N, 13] | `OBSERVATION_COLUMNS`: position, velocity, attitude (x, y, z, w), angular velocity |
 //! | `signal_array` | [N, S] | every signal, in the order of `signal_columns` |
-//! | `signals` | dict of [N] | name → a column view of `signal_array` |
+//! | `signals` | dict of `[N]` | name → a column view of `signal_array` |
 //!
 //! `observations`, `signal_array` and the `signals` views are read-only views of buffers only the
 //! Fleet writes; copy them to keep a step's values.
@@ -68,6 +68,9 @@ pub fn grid_offset(i: usize, n: usize) -> Vec3 {
         -(row as Real) * GRID_SPACING_M,
     )
 }
+
+/// One chunk's share of a step: the chunk, its rows of controls, observations and signals.
+type Work<'a> = (&'a mut Chunk, &'a [f32], &'a mut [f32], &'a mut [f32]);
 
 /// One world and the aircraft it holds: fleet indices `first .. first + count`, world ids
 /// `0 .. count`.
@@ -268,7 +271,7 @@ impl Fleet {
     fn run_parallel(&mut self, controls: &[f32], obs: &mut [f32], sig: &mut [f32], n: u64) {
         let s_cols = self.signal_columns.len();
         let chunks = self.chunks.get_mut();
-        let mut work: Vec<(&mut Chunk, &[f32], &mut [f32], &mut [f32])> = Vec::new();
+        let mut work: Vec<Work<'_>> = Vec::new();
         let (mut c_rest, mut o_rest, mut s_rest) = (controls, obs, sig);
         for chunk in chunks.iter_mut() {
             let k = chunk.count;
@@ -616,7 +619,7 @@ impl Fleet {
         self.signal_array.bind(py).clone()
     }
 
-    /// Signal name → float32 [N] view (a column of `signal_array`).
+    /// Signal name → float32 `[N]` view (a column of `signal_array`).
     #[getter]
     fn signals<'py>(&self, py: Python<'py>) -> Bound<'py, PyDict> {
         self.signals.bind(py).clone()

@@ -155,11 +155,11 @@ fn surfaces_list<'py>(
     Ok(list)
 }
 
+/// `(segments [M, 2, 3], colors [M, 4])`, float32.
+pub type LineArrays<'py> = (Bound<'py, PyArray3<f32>>, Bound<'py, PyArray2<f32>>);
+
 /// Debug lines as `(segments [M, 2, 3], colors [M, 4])` float32 arrays.
-pub fn lines_to_arrays<'py>(
-    py: Python<'py>,
-    lines: &[DebugLine],
-) -> PyResult<(Bound<'py, PyArray3<f32>>, Bound<'py, PyArray2<f32>>)> {
+pub fn lines_to_arrays<'py>(py: Python<'py>, lines: &[DebugLine]) -> PyResult<LineArrays<'py>> {
     let segs: Vec<Vec<Vec<f32>>> = lines
         .iter()
         .map(|l| vec![l.a.to_vec(), l.b.to_vec()])
@@ -281,7 +281,6 @@ impl Sim {
 
     /// Set the controls of one aircraft; omitted ones keep their value.
     #[pyo3(signature = (*, pitch=None, roll=None, yaw=None, throttle=None, flaps=None, aircraft=0))]
-    #[allow(clippy::too_many_arguments)]
     fn set_controls(
         &mut self,
         pitch: Option<f64>,
@@ -451,12 +450,11 @@ impl Sim {
     /// Debug-draw segments `[M, 2, 3]` (m, world) and RGBA colors `[M, 4]` of one aircraft, or of
     /// all with `aircraft=None`.
     #[pyo3(signature = (aircraft=None))]
-    #[allow(clippy::type_complexity)]
     fn debug_lines<'py>(
         &self,
         py: Python<'py>,
         aircraft: Option<i64>,
-    ) -> PyResult<(Bound<'py, PyArray3<f32>>, Bound<'py, PyArray2<f32>>)> {
+    ) -> PyResult<LineArrays<'py>> {
         let mut lines = Vec::new();
         let ids: Vec<AircraftId> = match aircraft {
             Some(i) => vec![self.id(i)?],

@@ -55,7 +55,7 @@ fn vec3_of(obj: &Bound<'_, PyAny>) -> std::result::Result<Vec3, String> {
         if let Ok(n) = o.len() {
             return format!("a {} of length {n}", type_name(o));
         }
-        format!("{}", type_name(o))
+        type_name(o)
     };
     let v: Vec<f64> = match obj.extract::<Vec<f64>>() {
         Ok(v) => v,
