@@ -1,7 +1,8 @@
 //! `pfc.Fleet`: N aircraft of one type stepped per call, in parallel, for reinforcement learning.
 //!
-//! The aircraft are split into contiguous chunks, one rapier world per chunk; `step` releases the
-//! interpreter and steps the worlds on rayon's threads. Aircraft never collide with each other (a
+//! The aircraft are split into contiguous chunks, one rapier world per chunk and up to
+//! [`WORLDS_PER_THREAD`] chunks per thread; `step` releases the interpreter and steps the worlds on
+//! rayon's threads (the global pool, or a pool of its own with `threads=`). Aircraft never collide with each other (a
 //! pfc-rapier rule), so an aircraft flies exactly as it would alone: aircraft `i` of
 //! `Fleet(seed=s)` is bit-identical to the single aircraft of `Sim(seed=s + i)` started in the same
 //! state (see [`crate::flight`] for the gust seeds).
@@ -53,6 +54,10 @@ const CTRL: usize = CONTROL_COLUMNS.len();
 /// Distance between neighbouring aircraft of the starting grid, m: far enough apart that their
 /// bounding boxes never overlap, which keeps rapier's broad phase cheap.
 pub const GRID_SPACING_M: Real = 50.0;
+
+/// Worlds per thread: a few chunks per thread let rayon's work stealing even out a core that
+/// another process is using, at the cost of one small rapier world each.
+pub const WORLDS_PER_THREAD: usize = 4;
 
 static NEXT_UID: AtomicU64 = AtomicU64::new(1 << 32);
 
@@ -159,7 +164,7 @@ impl Fleet {
 
     /// Fresh worlds with every aircraft at its start.
     fn build(&self) -> Vec<Chunk> {
-        let worlds = self.threads.clamp(1, self.n.max(1));
+        let worlds = (WORLDS_PER_THREAD * self.threads).clamp(1, self.n.max(1));
         let (base, extra) = (self.n / worlds, self.n % worlds);
         let mut chunks = Vec::with_capacity(worlds);
         let mut first = 0;
@@ -673,7 +678,7 @@ impl Fleet {
         self.seed
     }
 
-    /// Threads (and worlds) the Fleet steps on.
+    /// Threads the Fleet steps on (its aircraft are split over up to 4 worlds per thread).
     #[getter]
     fn threads(&self) -> usize {
         self.threads
