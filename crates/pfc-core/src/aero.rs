@@ -138,10 +138,17 @@ pub struct Coefficients {
 /// `delta` is clamped to ±45° ([`MAX_DEFLECTION`]) here, whatever the caller passed.
 #[inline]
 pub fn coefficients(p: &AeroParams, alpha: Real, delta: Real) -> Coefficients {
+    coefficients_with(p, &KnFixed::new(p), alpha, delta)
+}
+
+/// [`coefficients`] with the Khan & Nahon constants already computed (`fixed` must come from
+/// [`KnFixed::new`] of the same `p`).
+#[inline]
+fn coefficients_with(p: &AeroParams, fixed: &KnFixed, alpha: Real, delta: Real) -> Coefficients {
     let delta = math::clamp(delta, -MAX_DEFLECTION, MAX_DEFLECTION);
     match p.model {
         LiftModel::Spec => spec_coefficients(p, alpha, delta),
-        LiftModel::KhanNahon => khan_nahon_coefficients(p, alpha, delta),
+        LiftModel::KhanNahon => khan_nahon_coefficients(p, fixed, alpha, delta),
     }
 }
 
@@ -247,13 +254,32 @@ struct KnSetup {
     cd90: Real,
 }
 
-fn kn_setup(p: &AeroParams, delta: Real) -> KnSetup {
+/// What a Khan & Nahon surface needs that does not depend on the deflection: computed once per panel
+/// when an aircraft is validated, instead of every tick (τ alone takes an `acos` and a `sin`).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub(crate) struct KnFixed {
+    slope: Real,
+    tau: Real,
+    f: Real,
+}
+
+impl KnFixed {
+    /// The constants of `p`'s Khan & Nahon model.
+    pub(crate) fn new(p: &AeroParams) -> Self {
+        let e = math::clamp(p.flap_fraction, 0.0, KN_MAX_FLAP_FRACTION);
+        Self {
+            slope: kn_corrected_slope(p.lift_slope, p.aspect_ratio),
+            tau: kn_flap_effectiveness(e),
+            f: math::clamp(1.0 - 0.5 * (e - 0.1) / 0.3, 0.0, 1.0),
+        }
+    }
+}
+
+fn kn_setup(p: &AeroParams, fixed: &KnFixed, delta: Real) -> KnSetup {
     let delta = math::clamp(delta, -KN_MAX_DEFLECTION, KN_MAX_DEFLECTION);
-    let slope = kn_corrected_slope(p.lift_slope, p.aspect_ratio);
-    let e = math::clamp(p.flap_fraction, 0.0, KN_MAX_FLAP_FRACTION);
-    let d_cl = slope * kn_flap_effectiveness(e) * kn_viscous_factor(delta) * delta;
+    let KnFixed { slope, tau, f } = *fixed;
+    let d_cl = slope * tau * kn_viscous_factor(delta) * delta;
     let alpha0 = p.zero_lift_aoa - d_cl / slope;
-    let f = math::clamp(1.0 - 0.5 * (e - 0.1) / 0.3, 0.0, 1.0);
     let cl_max_high = slope * (p.stall_high - p.zero_lift_aoa) + f * d_cl;
     let cl_max_low = slope * (p.stall_low - p.zero_lift_aoa) + f * d_cl;
     let spread = KN_TRANSITION_SPREAD * delta / KN_MAX_DEFLECTION;
@@ -315,8 +341,13 @@ fn blend(a: Coefficients, b: Coefficients, t: Real) -> Coefficients {
 }
 
 /// REFERENCE §2.2.
-fn khan_nahon_coefficients(p: &AeroParams, alpha: Real, delta: Real) -> Coefficients {
-    let k = kn_setup(p, delta);
+fn khan_nahon_coefficients(
+    p: &AeroParams,
+    fixed: &KnFixed,
+    alpha: Real,
+    delta: Real,
+) -> Coefficients {
+    let k = kn_setup(p, fixed, delta);
     // Inclusive bounds: at exactly the stall angle the attached model holds, and the blend below
     // starts from the same value, so there is no jump there.
     if alpha >= k.stall_low && alpha <= k.stall_high {
@@ -406,17 +437,93 @@ pub fn surface_force(
     delta: Real,
     density: Real,
 ) -> SurfaceForce {
-    let speed_sq = airflow.norm_squared();
-    if speed_sq.is_nan() || speed_sq < MIN_SURFACE_AIRSPEED * MIN_SURFACE_AIRSPEED {
+    surface_force_in(p, frame, &PanelAirflow::new(airflow, density), delta)
+}
+
+/// An airflow prepared for [`surface_force_in`]: its direction and dynamic pressure, computed once
+/// and shared by every panel that sees the same air (all of them, with centre-of-mass airflow).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct PanelAirflow {
+    /// Unit airflow direction (zero when the flow is too slow or NaN).
+    pub direction: Vec3,
+    /// |v|², m²/s².
+    pub speed_sq: Real,
+    /// Dynamic pressure q = ½·ρ·|v|², Pa (zero when the flow is too slow or NaN).
+    pub dynamic_pressure: Real,
+    /// False below [`MIN_SURFACE_AIRSPEED`] or for a NaN airflow: no force.
+    pub active: bool,
+}
+
+impl PanelAirflow {
+    /// Prepare `airflow` (m/s, the panel's velocity relative to the air) in air of `density` kg/m³.
+    #[inline]
+    pub fn new(airflow: Vec3, density: Real) -> Self {
+        let speed_sq = airflow.norm_squared();
+        if speed_sq.is_nan() || speed_sq < MIN_SURFACE_AIRSPEED * MIN_SURFACE_AIRSPEED {
+            return Self::default();
+        }
+        let speed = math::sqrt(speed_sq);
+        Self {
+            direction: airflow / speed,
+            speed_sq,
+            dynamic_pressure: 0.5 * density * speed_sq,
+            active: true,
+        }
+    }
+}
+
+/// [`surface_force`] on an airflow prepared with [`PanelAirflow::new`]; the same numbers, bit for
+/// bit.
+#[inline]
+pub fn surface_force_in(
+    p: &AeroParams,
+    frame: &SurfaceFrame,
+    flow: &PanelAirflow,
+    delta: Real,
+) -> SurfaceForce {
+    if !flow.active {
         return SurfaceForce::default();
     }
-    let speed = math::sqrt(speed_sq);
-    let v_hat = airflow / speed;
+    let fixed = KnFixed::new(p);
+    surface_force_at(p, &fixed, frame, flow, panel_angle(frame, flow), delta)
+}
+
+/// The flow's components along the panel's normal and chord, and the angle of attack they make.
+#[derive(Clone, Copy, Debug, Default)]
+pub(crate) struct PanelAngle {
+    vn: Real,
+    vf: Real,
+    alpha: Real,
+}
+
+/// The first half of [`surface_force_in`] for an active flow: the angle of attack. The tick runs it
+/// for a batch of panels before the second half, so that the batch's `atan2` calls overlap.
+#[inline]
+pub(crate) fn panel_angle(frame: &SurfaceFrame, flow: &PanelAirflow) -> PanelAngle {
+    let v_hat = flow.direction;
     let vn = v_hat.dot(&frame.normal);
     let vf = v_hat.dot(&frame.forward);
-    let alpha = math::atan2(-vn, vf);
-    let coefficients = coefficients(p, alpha, delta);
-    let q = 0.5 * density * speed_sq;
+    PanelAngle {
+        vn,
+        vf,
+        alpha: math::atan2(-vn, vf),
+    }
+}
+
+/// The second half of [`surface_force_in`] for an active flow: coefficients and force.
+#[inline]
+pub(crate) fn surface_force_at(
+    p: &AeroParams,
+    fixed: &KnFixed,
+    frame: &SurfaceFrame,
+    flow: &PanelAirflow,
+    angle: PanelAngle,
+    delta: Real,
+) -> SurfaceForce {
+    let PanelAngle { vn, vf, alpha } = angle;
+    let v_hat = flow.direction;
+    let coefficients = coefficients_with(p, fixed, alpha, delta);
+    let q = flow.dynamic_pressure;
     let qs = q * p.area;
 
     // Lift lies in the plane of v̂ and n, perpendicular to v̂. Its sign follows the chord: in reverse

@@ -48,6 +48,8 @@ pub const G_LOAD_SMOOTHING: Real = 0.1;
 pub const MS_TO_KMH: Real = 3.6;
 /// RPM to propeller degrees per second (360° per revolution / 60 s).
 pub const RPM_TO_DEG_PER_S: Real = 6.0;
+/// Panels the tick evaluates together (see the surfaces stage of [`step`]).
+const PANEL_BATCH: usize = 8;
 
 /// The rigid body as the physics engine sees it.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -349,59 +351,84 @@ pub fn step(
     // 5. Surfaces, and 6. fuselage drag.
     let panels = aircraft.panels();
     let aero_on = airspeed > MIN_AERO_AIRSPEED;
+    // With centre-of-mass airflow every panel sees the same air: prepare it once.
+    let shared = aero::PanelAirflow::new(v_air_body, rho);
+    let shared_speed = panel_speed(&shared, rho);
     let mut torque = Vec3::zeros();
     let mut total = Vec3::zeros();
-    for (i, p) in panels.iter().enumerate() {
-        let point = pos + q * p.position;
-        let delta = controls::deflection(
-            p.axis,
-            &applied,
-            aircraft.max_deflection(),
-            flap_rad,
-            p.mirrored,
-        );
-        let sf = if aero_on {
-            let flow = match def.airflow {
-                AirflowMode::CentreOfMass => v_air_body,
-                AirflowMode::PerSurface => {
-                    guards::guard_airspeed(v_air_body + w_body.cross(&p.arm)).0
-                }
-            };
-            aero::surface_force(&p.aero, &p.frame, flow, delta, rho)
-        } else {
-            SurfaceForce::default()
-        };
-        let force = q * sf.force;
-        total += force;
-        // Only Khan & Nahon panels make a couple; rotating a zero vector gives zero.
-        if sf.torque != Vec3::zeros() {
-            torque += q * sf.torque;
-        }
-        out.impulses[i] = Impulse {
-            impulse: force * dt,
-            point,
-        };
-        let (hc, hs) = (q * p.half_chord, q * p.half_span);
-        out.surfaces[i] = SurfaceDebug {
-            alpha_deg: math::deg(sf.alpha),
-            deflection_deg: math::deg(delta),
-            cl: sf.coefficients.cl,
-            cd: sf.coefficients.cd,
-            cm: sf.coefficients.cm,
-            airspeed: if sf.dynamic_pressure > 0.0 {
-                math::sqrt(2.0 * sf.dynamic_pressure / rho)
+    let per_surface = def.airflow == AirflowMode::PerSurface;
+    // Panels go in batches, each in two passes: first every airflow and angle of attack, then
+    // coefficients, forces and outputs. The angles are independent, so the processor overlaps their
+    // `atan2` calls instead of waiting on each in turn. The numbers are the same as one pass.
+    for (c, batch) in panels.chunks(PANEL_BATCH).enumerate() {
+        let mut flows = [aero::PanelAirflow::default(); PANEL_BATCH];
+        let mut angles = [aero::PanelAngle::default(); PANEL_BATCH];
+        let mut deltas = [0.0; PANEL_BATCH];
+        for (k, p) in batch.iter().enumerate() {
+            deltas[k] = controls::deflection(
+                p.axis,
+                &applied,
+                aircraft.max_deflection(),
+                flap_rad,
+                p.mirrored,
+            );
+            let flow = if per_surface {
+                let f = guards::guard_airspeed(v_air_body + w_body.cross(&p.arm)).0;
+                flows[k] = aero::PanelAirflow::new(f, rho);
+                &flows[k]
             } else {
-                0.0
-            },
-            force,
-            point,
-            corners: [
-                point + hc + hs,
-                point + hc - hs,
-                point - hc - hs,
-                point - hc + hs,
-            ],
-        };
+                &shared
+            };
+            if aero_on && flow.active {
+                angles[k] = aero::panel_angle(&p.frame, flow);
+            }
+        }
+        for (k, p) in batch.iter().enumerate() {
+            let i = c * PANEL_BATCH + k;
+            let delta = deltas[k];
+            let flow = if per_surface { &flows[k] } else { &shared };
+            let point = pos + q * p.position;
+            let (sf, panel_airspeed) = if aero_on && flow.active {
+                let speed = if per_surface {
+                    panel_speed(flow, rho)
+                } else {
+                    shared_speed
+                };
+                (
+                    aero::surface_force_at(&p.aero, &p.kn, &p.frame, flow, angles[k], delta),
+                    speed,
+                )
+            } else {
+                (SurfaceForce::default(), 0.0)
+            };
+            let force = q * sf.force;
+            total += force;
+            // Only Khan & Nahon panels make a couple; rotating a zero vector gives zero.
+            if sf.torque != Vec3::zeros() {
+                torque += q * sf.torque;
+            }
+            out.impulses[i] = Impulse {
+                impulse: force * dt,
+                point,
+            };
+            let (hc, hs) = (q * p.half_chord, q * p.half_span);
+            out.surfaces[i] = SurfaceDebug {
+                alpha_deg: math::deg(sf.alpha),
+                deflection_deg: math::deg(delta),
+                cl: sf.coefficients.cl,
+                cd: sf.coefficients.cd,
+                cm: sf.coefficients.cm,
+                airspeed: panel_airspeed,
+                force,
+                point,
+                corners: [
+                    point + hc + hs,
+                    point + hc - hs,
+                    point - hc - hs,
+                    point - hc + hs,
+                ],
+            };
+        }
     }
     let n_panels = panels.len();
     let drag = if aero_on {
@@ -463,6 +490,21 @@ pub fn step(
         tick.mean_rpm,
         dt,
     );
+}
+
+/// The airspeed at a panel for its debug data, m/s, recovered from q as the output always has.
+#[inline]
+fn panel_speed(flow: &aero::PanelAirflow, rho: Real) -> Real {
+    let q = if flow.active {
+        flow.dynamic_pressure
+    } else {
+        0.0
+    };
+    if q > 0.0 {
+        math::sqrt(2.0 * q / rho)
+    } else {
+        0.0
+    }
 }
 
 #[allow(clippy::too_many_arguments)]
