@@ -73,3 +73,27 @@ fn from_rest_at_full_throttle_it_leaves_the_runway_within_150_to_600_m_and_climb
         b.position.x
     );
 }
+
+#[test]
+fn with_only_a_little_constant_back_pressure_it_still_lifts_off_within_600_m() {
+    let trainer = presets::trainer();
+    let g = gear_height(&trainer);
+    let mut w = World::default();
+    let controls = ControlInputs {
+        pitch: 0.25,
+        throttle: 1.0,
+        ..Default::default()
+    };
+    let id = w.spawn(trainer, &Spawn::on_runway(g).controls(controls));
+    let mut liftoff = None;
+    for _ in 0..60 * HZ {
+        w.step();
+        if w.agl(id).unwrap() > g + 0.5 {
+            liftoff = Some(-w.body_state(id).unwrap().position.z);
+            break;
+        }
+    }
+    let roll = liftoff.expect("never left the ground");
+    println!("constant back-pressure: ground roll {roll:.0} m");
+    assert!((150.0..=600.0).contains(&roll), "ground roll {roll} m");
+}
