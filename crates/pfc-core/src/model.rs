@@ -360,7 +360,9 @@ pub fn step(
     // Panels go in batches, each in two passes: first every airflow and angle of attack, then
     // coefficients, forces and outputs. The angles are independent, so the processor overlaps their
     // `atan2` calls instead of waiting on each in turn. The numbers are the same as one pass.
-    for (c, batch) in panels.chunks(PANEL_BATCH).enumerate() {
+    let slots = out.impulses.iter_mut().zip(out.surfaces.iter_mut());
+    let mut slots = slots.take(panels.len());
+    for batch in panels.chunks(PANEL_BATCH) {
         let mut flows = [aero::PanelAirflow::default(); PANEL_BATCH];
         let mut angles = [aero::PanelAngle::default(); PANEL_BATCH];
         let mut deltas = [0.0; PANEL_BATCH];
@@ -383,8 +385,7 @@ pub fn step(
                 angles[k] = aero::panel_angle(&p.frame, flow);
             }
         }
-        for (k, p) in batch.iter().enumerate() {
-            let i = c * PANEL_BATCH + k;
+        for (k, (p, (impulse, debug))) in batch.iter().zip(slots.by_ref()).enumerate() {
             let delta = deltas[k];
             let flow = if per_surface { &flows[k] } else { &shared };
             let point = pos + q * p.position;
@@ -407,12 +408,12 @@ pub fn step(
             if sf.torque != Vec3::zeros() {
                 torque += q * sf.torque;
             }
-            out.impulses[i] = Impulse {
+            *impulse = Impulse {
                 impulse: force * dt,
                 point,
             };
             let (hc, hs) = (q * p.half_chord, q * p.half_span);
-            out.surfaces[i] = SurfaceDebug {
+            *debug = SurfaceDebug {
                 alpha_deg: math::deg(sf.alpha),
                 deflection_deg: math::deg(delta),
                 cl: sf.coefficients.cl,
