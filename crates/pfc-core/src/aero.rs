@@ -264,8 +264,12 @@ pub(crate) struct KnFixed {
 }
 
 impl KnFixed {
-    /// The constants of `p`'s Khan & Nahon model.
+    /// The constants of `p`'s Khan & Nahon model (unused zeros for the spec model).
+    #[inline]
     pub(crate) fn new(p: &AeroParams) -> Self {
+        if p.model != LiftModel::KhanNahon {
+            return Self::default();
+        }
         let e = math::clamp(p.flap_fraction, 0.0, KN_MAX_FLAP_FRACTION);
         Self {
             slope: kn_corrected_slope(p.lift_slope, p.aspect_ratio),
