@@ -297,3 +297,19 @@ def test_sim_accepts_a_dict_and_a_toml_file(tmp_path) -> None:
     assert sim.definition()["name"] == "light"
     assert pfc.Sim(path).definition()["mass"] == 500.0
     assert pfc.presets()[0] == "trainer" and "glider" in pfc.presets()
+
+
+def test_pilot_flies_the_mission() -> None:
+    sim = pfc.Sim()
+    pilot = pfc.Pilot(target_altitude=120.0, turn_deg=90.0)
+    assert pilot.phase == "takeoff"
+    seen = set()
+    for _ in range(round(70.0 / sim.dt)):
+        c = pilot.fly(sim)
+        sim.step()
+        seen.add(pilot.phase)
+    assert set(c) == {"pitch", "roll", "yaw", "throttle", "flaps"}
+    assert sim.get_controls() == pytest.approx(c)
+    assert {"takeoff", "rotate", "climb", "turn"} <= seen
+    assert sim.signals["altitude"] > 80.0
+    assert pilot.turned_deg > 0.0
