@@ -233,3 +233,69 @@ fn straight_glide_is_deterministic() {
     };
     assert_eq!(run(), run());
 }
+
+#[test]
+fn batched_tick_equals_surface_force_panel_by_panel_bit_for_bit() {
+    // The tick prepares the shared airflow once and evaluates panels in batches; each panel's force
+    // must still be exactly what `surface_force` gives for it. 20 panels: more than one batch.
+    let mut def = light_aircraft_def();
+    let more = def.surfaces.clone();
+    def.surfaces.extend(more.iter().cloned().map(|mut s| {
+        s.position[2] -= 1.0;
+        s.lift_model = pfc_core::aero::LiftModel::KhanNahon;
+        s
+    }));
+    def.surfaces.push(pfc_core::aircraft::SurfaceDef {
+        position: [0.0, -0.5, 2.0],
+        rotation_deg: [3.0, 10.0, 90.0],
+        mirror: false,
+        ..Default::default()
+    });
+    for airflow in [AirflowMode::CentreOfMass, AirflowMode::PerSurface] {
+        def.airflow = airflow;
+        let a = def.validate().unwrap();
+        assert!(a.panels().len() > 8);
+        let b = BodyState {
+            orientation: Quat::from_euler_angles(0.2, -0.4, 1.1),
+            ..body(0.0, 60.0, rad(6.0), Vec3::new(0.3, -0.2, 0.5))
+        };
+        let inputs = Inputs {
+            controls: pfc_core::controls::ControlInputs {
+                pitch: 0.3,
+                roll: -0.6,
+                yaw: 0.2,
+                ..Default::default()
+            },
+            ..Default::default()
+        };
+        let (_, out) = calm_tick(&a, &b, &inputs, DT);
+        let q = b.orientation;
+        let v_body = q.inverse() * out.airspeed;
+        let w_body = q.inverse() * b.angular_velocity;
+        for (i, p) in a.panels().iter().enumerate() {
+            let flow = match airflow {
+                AirflowMode::CentreOfMass => v_body,
+                AirflowMode::PerSurface => {
+                    pfc_core::guards::guard_airspeed(v_body + w_body.cross(&p.arm)).0
+                }
+            };
+            let delta = pfc_core::controls::deflection(
+                p.axis,
+                &inputs.controls.clamped(),
+                a.max_deflection(),
+                0.0,
+                p.mirrored,
+            );
+            let sf = pfc_core::aero::surface_force(&p.aero, &p.frame, flow, delta, out.density);
+            let f = q * sf.force;
+            for k in 0..3 {
+                assert_eq!(
+                    out.surfaces[i].force[k].to_bits(),
+                    f[k].to_bits(),
+                    "panel {i} ({airflow:?}): {:?} vs {f:?}",
+                    out.surfaces[i].force
+                );
+            }
+        }
+    }
+}
