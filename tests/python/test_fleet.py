@@ -28,6 +28,7 @@ def test_arrays_are_preallocated_and_filled_in_place() -> None:
     assert not obs.flags.writeable and not alt.flags.writeable
     address = obs.__array_interface__["data"][0]
     fleet.trim(airspeed=50.0, altitude=700.0)
+    np.testing.assert_array_equal(alt, 700.0)  # the signals show the trim before any step
     ctrl = fleet.controls
     np.testing.assert_allclose(ctrl[:, 3], ctrl[0, 3])
     assert 0.0 < ctrl[0, 3] < 1.0

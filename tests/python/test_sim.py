@@ -66,6 +66,8 @@ def test_pointing_and_moving_along_plus_x_is_heading_90() -> None:
     sim = pfc.Sim()
     q = pfc.attitude(90.0, 0.0, 0.0)
     sim.set_state(position=(0.0, 800.0, 0.0), velocity=(50.0, 0.0, 0.0), attitude=q)
+    assert sim.signals["altitude"] == 800.0  # recomputed for the new state at once
+    assert sim.signals["heading"] == pytest.approx(90.0, abs=1e-3)
     np.testing.assert_allclose(rotate(np.array(q), (0.0, 0.0, -1.0)), [1.0, 0.0, 0.0], atol=1e-6)
     # (x, y, z, w): a rotation of -90 deg about +Y.
     np.testing.assert_allclose(q, [0.0, -math.sqrt(0.5), 0.0, math.sqrt(0.5)], atol=1e-6)
@@ -115,6 +117,11 @@ def test_trim_holds_level_flight(trimmed: pfc.Sim) -> None:
     assert 0.0 < t["throttle"] < 1.0 and -1.0 < t["pitch"] < 1.0
     c = sim.controls
     assert c["throttle"] == pytest.approx(t["throttle"]) and c["pitch"] == pytest.approx(t["pitch"])
+    # The signals show the trimmed state at once, before any step.
+    s = sim.signals
+    assert s["altitude"] == 1000.0 and s["altitudeAGL"] == pytest.approx(1000.0)
+    assert s["airspeed"] == pytest.approx(180.0) and s["gLoad"] == 1.0
+    assert s["pitch"] == pytest.approx(t["pitch_deg"], abs=1e-3)
     sim.run(10.0)
     s = sim.signals
     assert s["altitude"] == pytest.approx(1000.0, abs=5.0)

@@ -136,6 +136,7 @@ pub struct Fleet {
     n: usize,
     dt: Real,
     seed: u64,
+    ccd: bool,
     wind: Vec3,
     threads: usize,
     pool: Option<Arc<rayon::ThreadPool>>,
@@ -170,7 +171,7 @@ impl Fleet {
         let mut first = 0;
         for k in 0..worlds {
             let count = base + usize::from(k < extra);
-            let mut world = flight::new_world(self.dt, self.seed);
+            let mut world = flight::new_world(self.dt, self.seed, self.ccd);
             world.set_weather(Box::new(ConstantWind(self.wind)));
             for i in first..first + count {
                 world.spawn(self.aircraft.clone(), &self.spawn(i));
@@ -300,8 +301,9 @@ impl Fleet {
 #[pymethods]
 impl Fleet {
     #[new]
-    #[pyo3(signature = (aircraft=None, n=1024, *, dt=1.0/120.0, seed=0, threads=None, wind=None),
-           text_signature = "(aircraft='trainer', n=1024, *, dt=0.008333333333333333, seed=0, threads=None, wind=None)")]
+    #[pyo3(signature = (aircraft=None, n=1024, *, dt=1.0/120.0, seed=0, threads=None, wind=None, ccd=true),
+           text_signature = "(aircraft='trainer', n=1024, *, dt=0.008333333333333333, seed=0, threads=None, wind=None, ccd=True)")]
+    #[allow(clippy::too_many_arguments)]
     fn new(
         py: Python<'_>,
         aircraft: Option<&Bound<'_, PyAny>>,
@@ -310,6 +312,7 @@ impl Fleet {
         seed: i128,
         threads: Option<i64>,
         wind: Option<&Bound<'_, PyAny>>,
+        ccd: bool,
     ) -> PyResult<Self> {
         let wind = match wind::parse(wind)? {
             WindArg::Constant(v) => v,
@@ -371,6 +374,7 @@ impl Fleet {
             n,
             dt,
             seed,
+            ccd,
             wind,
             threads,
             pool,
@@ -676,6 +680,12 @@ impl Fleet {
     #[getter]
     fn seed(&self) -> u64 {
         self.seed
+    }
+
+    /// Continuous collision detection on the aircraft (see `Fleet(ccd=)`).
+    #[getter]
+    fn ccd(&self) -> bool {
+        self.ccd
     }
 
     /// Threads the Fleet steps on (its aircraft are split over up to 4 worlds per thread).

@@ -15,7 +15,8 @@ use std::sync::Arc;
 use pfc_core::aircraft::Aircraft;
 use pfc_core::controls::ControlInputs;
 use pfc_core::math::{self, Real, Vec3};
-use pfc_core::model::{BodyState, Inputs, State};
+use pfc_core::model::{self, BodyState, Environment, Inputs, Output, State};
+use pfc_core::wind::ConstantWind;
 use pfc_rapier::trim::{self, Trim};
 use pfc_rapier::world::{
     AircraftId, AircraftPose, Spawn, World, WorldConfig, attitude, default_gust_seed, gear_height,
@@ -54,11 +55,17 @@ pub fn seed_arg(seed: i128) -> Result<u64> {
     })
 }
 
-/// The world a `Sim` or one chunk of a `Fleet` flies in: the default ground and runway.
-pub fn new_world(dt: Real, seed: u64) -> World {
+/// The world a `Sim` or one chunk of a `Fleet` flies in: the default ground and runway, with or
+/// without continuous collision detection on the aircraft.
+///
+/// CCD keeps an aircraft diving into the ground faster than the 4 m ground slab per step (480 m/s
+/// at 1/120 s) from tunnelling through it. It costs up to half of a big Fleet's step, so
+/// `ccd=False` is offered for training runs that never come near that.
+pub fn new_world(dt: Real, seed: u64, ccd: bool) -> World {
     World::new(WorldConfig {
         dt,
         seed,
+        ccd,
         ..WorldConfig::default()
     })
 }
@@ -127,6 +134,35 @@ pub fn place_trimmed(world: &mut World, id: AircraftId, t: &Trim) -> Result<()> 
     state.applied = controls;
     state.flap_angle_deg = 0.0;
     restart_smoothing(state);
+    refresh_signals(world, id)
+}
+
+/// Recompute aircraft `id`'s signals from its body state as it is now (after a teleport or a
+/// trim), so they do not show the state before the jump until the next step.
+///
+/// A copy of the flight model runs one tick on the current body state; only its signals are kept,
+/// so the dynamics, the engines and the wind clocks are untouched. The weather source is not read:
+/// the copy uses the last steady wind sampled.
+pub fn refresh_signals(world: &mut World, id: AircraftId) -> Result<()> {
+    let body = world.body_state(id)?;
+    let agl = world.height_above_ground(body.position);
+    let dt = world.dt();
+    let flight = world.flight(id)?;
+    let aircraft = flight.aircraft().clone();
+    let inputs = flight.inputs;
+    let mut state = flight.state().clone();
+    state.wind.sampled = true;
+    state.wind.timer = Real::MAX;
+    let mut out = Output::new(&aircraft);
+    let mut calm = ConstantWind::calm();
+    let mut env = Environment {
+        weather: &mut calm,
+        agl,
+    };
+    model::step(
+        &aircraft, &mut state, &body, &inputs, &mut env, dt, &mut out,
+    );
+    world.flight_mut(id)?.state_mut().signals = state.signals;
     Ok(())
 }
 
@@ -262,7 +298,8 @@ pub struct StateArgs {
 
 impl StateArgs {
     /// Teleport aircraft `id`: the given parts replace the current ones. The smoothed signals
-    /// restart so the jump does not show up as a spike in gLoad or altitudeAGL.
+    /// restart so the jump does not show up as a spike in gLoad or altitudeAGL, and the signals
+    /// are recomputed for the new state.
     pub fn apply(&self, world: &mut World, id: AircraftId) -> Result<()> {
         let mut s = world.body_state(id)?;
         if let Some(p) = self.position {
@@ -279,7 +316,7 @@ impl StateArgs {
         }
         world.set_body_state(id, &s)?;
         restart_smoothing(world.flight_mut(id)?.state_mut());
-        Ok(())
+        refresh_signals(world, id)
     }
 }
 

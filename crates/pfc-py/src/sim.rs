@@ -35,6 +35,7 @@ pub struct Sim {
     entries: Vec<Entry>,
     dt: f32,
     seed: u64,
+    ccd: bool,
     wind: WindArg,
     wind_error: ErrorSlot,
     uid: u64,
@@ -42,7 +43,7 @@ pub struct Sim {
 
 impl Sim {
     fn build_world(&self, py: Python<'_>) -> World {
-        let mut world = flight::new_world(self.dt, self.seed);
+        let mut world = flight::new_world(self.dt, self.seed, self.ccd);
         world.set_weather(wind::source(&self.wind, py, &self.wind_error));
         for e in &self.entries {
             world.spawn(e.aircraft.clone(), &e.spawn);
@@ -181,14 +182,15 @@ pub fn lines_to_arrays<'py>(py: Python<'py>, lines: &[DebugLine]) -> PyResult<Li
 #[pymethods]
 impl Sim {
     #[new]
-    #[pyo3(signature = (aircraft=None, *, seed=0, dt=1.0/120.0, wind=None),
-           text_signature = "(aircraft='trainer', *, seed=0, dt=0.008333333333333333, wind=None)")]
+    #[pyo3(signature = (aircraft=None, *, seed=0, dt=1.0/120.0, wind=None, ccd=true),
+           text_signature = "(aircraft='trainer', *, seed=0, dt=0.008333333333333333, wind=None, ccd=True)")]
     fn new(
         py: Python<'_>,
         aircraft: Option<&Bound<'_, PyAny>>,
         seed: i128,
         dt: f64,
         wind: Option<&Bound<'_, PyAny>>,
+        ccd: bool,
     ) -> PyResult<Self> {
         let wind_arg = wind::parse(wind)?;
         guard_py(|| {
@@ -200,10 +202,11 @@ impl Sim {
             };
             let spawn = flight::spawn_on_ground(&a, pfc_core::math::Vec3::zeros());
             let mut sim = Sim {
-                world: Locked::new(flight::new_world(dt, seed)),
+                world: Locked::new(flight::new_world(dt, seed, ccd)),
                 entries: vec![Entry { aircraft: a, spawn }],
                 dt,
                 seed,
+                ccd,
                 wind: wind_arg,
                 wind_error: ErrorSlot::default(),
                 uid: NEXT_UID.fetch_add(1, Ordering::Relaxed),
@@ -271,6 +274,12 @@ impl Sim {
     #[getter]
     fn time(&self) -> f64 {
         self.world.get().time()
+    }
+
+    /// Continuous collision detection on the aircraft (see `Sim(ccd=)`).
+    #[getter]
+    fn ccd(&self) -> bool {
+        self.ccd
     }
 
     /// Fixed steps taken since the start (or the last reset).
