@@ -50,9 +50,11 @@ def test_step_without_controls_uses_the_controls_in_force() -> None:
     assert np.all(fleet.signals["bank"] > 1.0)
 
 
-def test_fleet_matches_single_sims_bit_for_bit() -> None:
+@pytest.mark.parametrize("ccd", [True, False])
+def test_fleet_matches_single_sims_bit_for_bit(ccd: bool) -> None:
     n, seed, wind = 5, 11, (4.0, 0.0, -3.0)
-    fleet = pfc.Fleet("trainer", n=n, seed=seed, threads=2, wind=wind)
+    fleet = pfc.Fleet("trainer", n=n, seed=seed, threads=2, wind=wind, ccd=ccd)
+    assert fleet.ccd is ccd
     start = fleet.spawn_positions
     fleet.trim(airspeed=45.0, altitude=600.0)
     controls = fleet.controls.copy()
@@ -63,7 +65,7 @@ def test_fleet_matches_single_sims_bit_for_bit() -> None:
     obs = fleet.observations.copy()
     sigs = fleet.signal_array.copy()
     for i in range(n):
-        sim = pfc.Sim("trainer", seed=seed + i, wind=wind)
+        sim = pfc.Sim("trainer", seed=seed + i, wind=wind, ccd=ccd)
         sim.set_state(position=start[i])
         sim.trim(airspeed=45.0, altitude=600.0)
         c = controls[i]

@@ -4,8 +4,9 @@
 //! returns the next). The properties `signals`, `state`, `surfaces` and `controls` are those of
 //! aircraft 0; `get_signals(aircraft=i)` and friends read any other.
 //!
-//! `step()` releases the interpreter (other Python threads run meanwhile) unless the wind is a
-//! Python callable, which needs it.
+//! `step(n)` releases the interpreter (other Python threads run meanwhile) for
+//! `n >= DETACH_MIN_STEPS` (8), unless the wind is a Python callable, which needs it. Fewer steps
+//! take a few microseconds, about what releasing and retaking the interpreter costs.
 
 use std::sync::Arc;
 use std::sync::atomic::{AtomicU64, Ordering};
@@ -24,6 +25,9 @@ use crate::flight::{self, ControlArgs, Entry, Locked, StateArgs};
 use crate::signals;
 use crate::snapshot::Snapshot;
 use crate::wind::{self, ErrorSlot, WindArg};
+
+/// From this many steps per call on, `step` releases the interpreter while it works.
+pub const DETACH_MIN_STEPS: u64 = 8;
 
 /// Gives every Sim an identity, so a snapshot is only restored where it belongs.
 static NEXT_UID: AtomicU64 = AtomicU64::new(1);
@@ -76,6 +80,17 @@ impl Sim {
                 }
             }
             Ok(())
+        } else if n < DETACH_MIN_STEPS {
+            // A few steps take microseconds: releasing and retaking the interpreter would cost
+            // about as much as the steps themselves.
+            let world = self.world.get_mut();
+            guard(|| {
+                for _ in 0..n {
+                    world.step();
+                }
+                Ok(())
+            })
+            .map_err(PyErr::from)
         } else {
             let world = self.world.get_mut();
             py.detach(|| {
