@@ -1,7 +1,7 @@
 //! `pfc.Fleet`: N aircraft of one type stepped per call, in parallel, for reinforcement learning.
 //!
-//! The aircraft are split into contiguous chunks, one rapier world per chunk and up to
-//! [`WORLDS_PER_THREAD`] chunks per thread; `step` releases the interpreter and steps the worlds on
+//! The aircraft are split into contiguous chunks, one rapier world per chunk, at least
+//! [`WORLDS_PER_THREAD`] chunks per thread and at most [`MAX_AIRCRAFT_PER_WORLD`] aircraft each; `step` releases the interpreter and steps the worlds on
 //! rayon's threads (the global pool, or a pool of its own with `threads=`). Aircraft never collide with each other (a
 //! pfc-rapier rule), so an aircraft flies exactly as it would alone: aircraft `i` of
 //! `Fleet(seed=s)` is bit-identical to the single aircraft of `Sim(seed=s + i)` started in the same
@@ -58,6 +58,11 @@ pub const GRID_SPACING_M: Real = 50.0;
 /// Worlds per thread: a few chunks per thread let rayon's work stealing even out a core that
 /// another process is using, at the cost of one small rapier world each.
 pub const WORLDS_PER_THREAD: usize = 4;
+
+/// Most aircraft in one world. rapier's step costs more per body in a big world (broad phase, CCD
+/// and cache misses): on the development machine a thread stepped 64-aircraft worlds about 40 %
+/// faster than 256-aircraft ones.
+pub const MAX_AIRCRAFT_PER_WORLD: usize = 64;
 
 static NEXT_UID: AtomicU64 = AtomicU64::new(1 << 32);
 
@@ -165,7 +170,9 @@ impl Fleet {
 
     /// Fresh worlds with every aircraft at its start.
     fn build(&self) -> Vec<Chunk> {
-        let worlds = (WORLDS_PER_THREAD * self.threads).clamp(1, self.n.max(1));
+        let worlds = (WORLDS_PER_THREAD * self.threads)
+            .max(self.n.div_ceil(MAX_AIRCRAFT_PER_WORLD))
+            .clamp(1, self.n.max(1));
         let (base, extra) = (self.n / worlds, self.n % worlds);
         let mut chunks = Vec::with_capacity(worlds);
         let mut first = 0;
@@ -688,7 +695,7 @@ impl Fleet {
         self.ccd
     }
 
-    /// Threads the Fleet steps on (its aircraft are split over up to 4 worlds per thread).
+    /// Threads the Fleet steps on (its aircraft are split over worlds of at most 64).
     #[getter]
     fn threads(&self) -> usize {
         self.threads
