@@ -52,8 +52,9 @@ def test_step_without_controls_uses_the_controls_in_force() -> None:
 
 @pytest.mark.parametrize("ccd", [True, False])
 def test_fleet_matches_single_sims_bit_for_bit(ccd: bool) -> None:
-    n, seed, wind = 5, 11, (4.0, 0.0, -3.0)
-    fleet = pfc.Fleet("trainer", n=n, seed=seed, threads=2, wind=wind, ccd=ccd)
+    # 9 aircraft on 1 thread: 4 worlds of 3, 2, 2 and 2 aircraft.
+    n, seed, wind = 9, 11, (4.0, 0.0, -3.0)
+    fleet = pfc.Fleet("trainer", n=n, seed=seed, threads=1, wind=wind, ccd=ccd)
     assert fleet.ccd is ccd
     start = fleet.spawn_positions
     fleet.trim(airspeed=45.0, altitude=600.0)
