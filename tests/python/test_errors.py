@@ -131,6 +131,8 @@ def test_non_finite_controls() -> None:
     with pytest.raises(pfc.ArgumentError) as e:
         fleet.step(c)
     assert str(e.value) == "controls[1, 3]: must be finite, got nan"
+    assert np.all(fleet.controls == 0.0)  # the rejected array was not taken
+    fleet.step()
 
 
 def test_bad_vectors_and_quaternions() -> None:

@@ -238,6 +238,9 @@ impl Fleet {
             ));
         }
         let src = arr.readonly();
+        let values: Vec<f32> = src.as_array().iter().copied().collect();
+        // Checked before the copy, so a rejected array leaves the controls in force untouched.
+        arrays::check_finite("controls", &values, CTRL)?;
         let mut dst = mine.readwrite();
         dst.as_array_mut().assign(&src.as_array());
         Ok(())
