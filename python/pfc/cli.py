@@ -135,7 +135,7 @@ def fly(
             out(
                 f"{sim.time:>5.0f} {pilot.phase:>8} {s['altitude']:>8.1f} "
                 f"{s['altitudeAGL']:>7.1f} {s['airspeed']:>9.1f} {s['climbRate']:>6.2f} "
-                f"{s['pitch']:>6.1f} {s['bank']:>6.1f} {s['heading']:>7.1f} "
+                f"{s['pitch']:>6.1f} {s['bank']:>6.1f} {round(s['heading'], 1) % 360.0:>7.1f} "
                 f"{s['RPM'] * max_rpm:>6.0f} {s['throttle']:>5.2f}"
             )
             if bar is not None:
