@@ -5,7 +5,11 @@
 use pfc::prelude::*;
 
 fn main() -> Result<(), DefinitionError> {
-    let mut def = AircraftDef { name: "core-demo".into(), mass: 1043.0, ..Default::default() };
+    let mut def = AircraftDef {
+        name: "core-demo".into(),
+        mass: 1043.0,
+        ..Default::default()
+    };
     def.surfaces.push(SurfaceDef {
         name: "wing".into(),
         position: [2.75, 0.0, 0.0],
@@ -43,9 +47,17 @@ fn main() -> Result<(), DefinitionError> {
             pitch: if t > 4.0 { 0.5 } else { 0.0 },
             ..Default::default()
         };
-        let inputs = Inputs { controls, ..Default::default() };
-        let mut env = Environment { weather: &mut wind, agl: body.position.y };
-        step(&aircraft, &mut state, &body, &inputs, &mut env, dt, &mut out);
+        let inputs = Inputs {
+            controls,
+            ..Default::default()
+        };
+        let mut env = Environment {
+            weather: &mut wind,
+            agl: body.position.y,
+        };
+        step(
+            &aircraft, &mut state, &body, &inputs, &mut env, dt, &mut out,
+        );
         if tick % 60 == 0 {
             let s = &state.signals;
             println!(
