@@ -1,21 +1,26 @@
 # pfc: the two commands that matter on a fresh machine are `make demo` and `make test`.
-# Everything they need is installed by these rules (Python venv, the wheel, rustup targets).
+# Everything they need is installed by these rules: the Python virtual environment, the wheel
+# (`pip install .`, which fetches maturin), the extras, and the rustup target of the no_std check.
 
 SHELL := /bin/bash
 PYTHON ?= python3
 VENV := .venv
 VPY := $(VENV)/bin/python
 CARGO ?= cargo
+# The wheel builds in its own target dir so that maturin's PYO3_BUILD_EXTENSION_MODULE and plain
+# cargo do not rebuild pyo3 back and forth.
+PY_TARGET := $(CURDIR)/target/py
 export CARGO_TERM_COLOR := never
 
-.PHONY: demo test lint fmt-check clippy doc test-rust test-nostd test-python bench bench-python clean
+.PHONY: demo test lint fmt-check clippy doc test-rust test-determinism test-nostd test-python \
+	venv install-cli install-dev bench bench-python pictures clean
 
-## demo: set everything up and fly the default aircraft (the trainer).
-demo:
-	$(CARGO) run --release --example core_tick
+## demo: set everything up and fly the default aircraft (the trainer): takeoff, climb, 180° turn.
+demo: install-cli
+	$(VENV)/bin/pfc fly --plot flight.png --csv flight.csv
 
 ## test: every check, as CI runs it.
-test: lint test-rust test-nostd
+test: lint test-rust test-determinism test-nostd test-python
 	@echo "make test: all checks passed"
 
 lint: fmt-check clippy doc
@@ -33,12 +38,44 @@ test-rust:
 	$(CARGO) test --workspace --exclude pfc-py --all-targets
 	$(CARGO) test --workspace --exclude pfc-py --doc
 
+## Bit-identical replays under rapier's enhanced-determinism, with a golden digest. Separate
+## target dir: the feature rebuilds rapier and nalgebra with libm.
+test-determinism:
+	$(CARGO) test -p pfc --features enhanced-determinism --test rapier_determinism --target-dir target/det
+
 test-nostd:
-	@if [ -x scripts/check-nostd.sh ]; then scripts/check-nostd.sh; else echo "no_std check not present yet"; fi
+	scripts/check-nostd.sh
+
+$(VPY):
+	$(PYTHON) -m venv $(VENV)
+	$(VPY) -m pip install --quiet --upgrade pip
+
+venv: $(VPY)
+
+install-cli: $(VPY)
+	CARGO_TARGET_DIR=$(PY_TARGET) $(VPY) -m pip install --quiet ".[cli]"
+
+install-dev: $(VPY)
+	CARGO_TARGET_DIR=$(PY_TARGET) $(VPY) -m pip install --quiet ".[dev]"
+
+## The Python suite runs against the wheel that `pip install .` built and installed.
+test-python: install-dev
+	$(VPY) -m pytest -q -p no:cacheprovider tests/python
+	$(VPY) -m mypy.stubtest pfc
+
+## pictures: regenerate the figures in docs/ from the installed wheel.
+pictures: install-cli
+	cd docs && ../$(VENV)/bin/pfc fly --plot flight.png --csv /dev/null > /dev/null
+	cd docs && ../$(VENV)/bin/pfc polar --plot polar.png > /dev/null
 
 ## bench: criterion benchmarks (not part of make test; numbers go to docs/benchmarks.md).
 bench:
 	$(CARGO) bench --bench core_bench -- --warm-up-time 1 --measurement-time 3
+	$(CARGO) bench --bench rapier_bench -- --warm-up-time 1 --measurement-time 3
+
+## bench-python: pfc against JSBSim, side by side, in its own virtual environment.
+bench-python:
+	$(PYTHON) benches/python/bench_vs_jsbsim.py
 
 clean:
 	$(CARGO) clean
