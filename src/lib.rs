@@ -21,3 +21,8 @@
 pub use pfc_core as core;
 pub use pfc_core::prelude;
 pub use pfc_rapier as rapier;
+
+/// The README's Rust examples, compiled and run as doctests so they stay true.
+#[cfg(doctest)]
+#[doc = include_str!("../README.md")]
+pub struct ReadmeDoctests;
