@@ -138,30 +138,72 @@ pub struct Coefficients {
 /// `delta` is clamped to ±45° ([`MAX_DEFLECTION`]) here, whatever the caller passed.
 #[inline]
 pub fn coefficients(p: &AeroParams, alpha: Real, delta: Real) -> Coefficients {
-    coefficients_with(p, &KnFixed::new(p), alpha, delta)
+    coefficients_with(p, &AeroConstants::new(p), alpha, delta)
 }
 
-/// [`coefficients`] with the Khan & Nahon constants already computed (`fixed` must come from
-/// [`KnFixed::new`] of the same `p`).
-#[inline]
-fn coefficients_with(p: &AeroParams, fixed: &KnFixed, alpha: Real, delta: Real) -> Coefficients {
-    let delta = math::clamp(delta, -MAX_DEFLECTION, MAX_DEFLECTION);
-    match p.model {
-        LiftModel::Spec => spec_coefficients(p, alpha, delta),
-        LiftModel::KhanNahon => khan_nahon_coefficients(p, fixed, alpha, delta),
+/// What a panel's coefficients need that depends on its [`AeroParams`] only: computed once per panel
+/// when an aircraft is validated, instead of every tick (Khan & Nahon's τ alone takes an arc cosine,
+/// its finite-plate term an exponential).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub(crate) struct AeroConstants {
+    /// Spec: 1/(π·AR·e), or 0 when AR or e is 0 (no induced drag).
+    induced: Real,
+    /// Khan & Nahon: the finite-wing slope a.
+    slope: Real,
+    /// Khan & Nahon: the flap effectiveness τ.
+    tau: Real,
+    /// Khan & Nahon: how much of the flap's lift raises Clmax, f.
+    f: Real,
+    /// Khan & Nahon: 1/(π·AR), induced angle per unit Cl.
+    inv_pi_ar: Real,
+    /// Khan & Nahon: the finite-plate term 0.41·(1 − e^(−17/AR)) of the stalled normal force.
+    finite: Real,
+}
+
+impl AeroConstants {
+    /// The constants of `p`'s lift model (unused zeros for the other model).
+    #[inline]
+    pub(crate) fn new(p: &AeroParams) -> Self {
+        match p.model {
+            LiftModel::Spec => Self {
+                induced: if p.aspect_ratio > 0.0 && p.efficiency > 0.0 {
+                    1.0 / (PI * p.aspect_ratio * p.efficiency)
+                } else {
+                    0.0
+                },
+                ..Self::default()
+            },
+            LiftModel::KhanNahon => {
+                let e = math::clamp(p.flap_fraction, 0.0, KN_MAX_FLAP_FRACTION);
+                Self {
+                    slope: kn_corrected_slope(p.lift_slope, p.aspect_ratio),
+                    tau: kn_flap_effectiveness(e),
+                    f: math::clamp(1.0 - 0.5 * (e - 0.1) / 0.3, 0.0, 1.0),
+                    inv_pi_ar: 1.0 / (PI * p.aspect_ratio),
+                    finite: kn_finite_plate(p.aspect_ratio),
+                    ..Self::default()
+                }
+            }
+        }
     }
 }
 
-/// The flat-plate lift coefficient 2·sin α·cos α = sin 2α.
+/// [`coefficients`] with the constants already computed (`k` must come from
+/// [`AeroConstants::new`] of the same `p`).
 #[inline]
-fn flat_plate_cl(alpha: Real) -> Real {
-    2.0 * math::sin(alpha) * math::cos(alpha)
+fn coefficients_with(p: &AeroParams, k: &AeroConstants, alpha: Real, delta: Real) -> Coefficients {
+    let delta = math::clamp(delta, -MAX_DEFLECTION, MAX_DEFLECTION);
+    match p.model {
+        LiftModel::Spec => spec_coefficients(p, k, alpha, delta),
+        LiftModel::KhanNahon => khan_nahon_coefficients(p, k, alpha, delta),
+    }
 }
 
 /// REFERENCE §2.1, steps 4 to 6.
 #[inline]
-fn spec_coefficients(p: &AeroParams, alpha: Real, delta: Real) -> Coefficients {
+fn spec_coefficients(p: &AeroParams, k: &AeroConstants, alpha: Real, delta: Real) -> Coefficients {
     let a_eff = alpha + delta * p.flap_fraction;
+    let (sin, cos) = math::sin_cos_poly(a_eff);
     let cl = if a_eff >= p.stall_low && a_eff <= p.stall_high {
         p.lift_slope * (a_eff - p.zero_lift_aoa)
     } else {
@@ -172,23 +214,18 @@ fn spec_coefficients(p: &AeroParams, alpha: Real, delta: Real) -> Coefficients {
         };
         let cl_stall = p.lift_slope * (stall - p.zero_lift_aoa);
         let past = math::abs(a_eff - stall);
-        let flat = flat_plate_cl(a_eff);
+        // The flat plate's 2·sin α·cos α = sin 2α.
+        let flat = 2.0 * sin * cos;
         if past >= SPEC_STALL_BLEND {
             flat
         } else {
-            let b = 0.5 + 0.5 * math::cos(PI * past / SPEC_STALL_BLEND);
+            let b = 0.5 + 0.5 * math::sin_cos_poly(PI * past / SPEC_STALL_BLEND).1;
             b * cl_stall + (1.0 - b) * flat
         }
     };
-    let induced = if p.aspect_ratio > 0.0 && p.efficiency > 0.0 {
-        cl * cl / (PI * p.aspect_ratio * p.efficiency)
-    } else {
-        0.0
-    };
-    let s = math::sin(a_eff);
     Coefficients {
         cl,
-        cd: p.skin_friction + induced + p.post_stall_drag * s * s,
+        cd: p.skin_friction + cl * cl * k.induced + p.post_stall_drag * sin * sin,
         cm: 0.0,
     }
 }
@@ -203,20 +240,25 @@ pub fn kn_corrected_slope(lift_slope_2d: Real, aspect_ratio: Real) -> Real {
 /// [0, 0.4].
 pub fn kn_flap_effectiveness(flap_fraction: Real) -> Real {
     let e = math::clamp(flap_fraction, 0.0, KN_MAX_FLAP_FRACTION);
-    let theta = math::acos(math::clamp(2.0 * e - 1.0, -1.0, 1.0));
-    1.0 - (theta - math::sin(theta)) / PI
+    let x = math::clamp(2.0 * e - 1.0, -1.0, 1.0);
+    // θ ∈ [0, π], so sin θ = √(1 − x²) and θ = atan2(sin θ, x).
+    let sin_theta = math::sqrt(1.0 - x * x);
+    let theta = math::atan2_poly(sin_theta, x);
+    1.0 - (theta - sin_theta) / PI
 }
 
 /// Viscous flap factor η: 0.8 up to 10° of deflection, falling linearly to 0.4 at 60°.
 pub fn kn_viscous_factor(delta: Real) -> Real {
+    const LO: Real = 10.0 * math::DEG_TO_RAD;
+    const HI: Real = 60.0 * math::DEG_TO_RAD;
+    const INV_WIDTH: Real = 1.0 / (HI - LO);
     let d = math::abs(delta);
-    let (lo, hi) = (math::rad(10.0), math::rad(60.0));
-    if d <= lo {
+    if d <= LO {
         0.8
-    } else if d >= hi {
+    } else if d >= HI {
         0.4
     } else {
-        math::lerp(0.8, 0.4, (d - lo) / (hi - lo))
+        math::lerp(0.8, 0.4, (d - LO) * INV_WIDTH)
     }
 }
 
@@ -226,12 +268,25 @@ pub fn kn_cd90(delta: Real) -> Real {
     1.98 - 0.0426 * delta * delta + 0.21 * delta
 }
 
+/// The finite-plate term 0.41·(1 − e^(−17/AR)) of [`kn_stall_normal`].
+fn kn_finite_plate(aspect_ratio: Real) -> Real {
+    0.41 * (1.0 - math::exp(-17.0 / aspect_ratio))
+}
+
 /// Khan & Nahon's normal-force coefficient of a finite plate at effective angle `alpha_e`:
 /// Cn = Cd90·sin αe·(1/(0.56 + 0.44·|sin αe|) − 0.41·(1 − e^(−17/AR))).
 pub fn kn_stall_normal(cd90: Real, alpha_e: Real, aspect_ratio: Real) -> Real {
-    let s = math::sin(alpha_e);
-    let finite = 0.41 * (1.0 - math::exp(-17.0 / aspect_ratio));
-    cd90 * s * (1.0 / (0.56 + 0.44 * math::abs(s)) - finite)
+    kn_normal(
+        cd90,
+        math::sin_cos_poly(alpha_e).0,
+        kn_finite_plate(aspect_ratio),
+    )
+}
+
+/// [`kn_stall_normal`] from sin αe and the finite-plate term.
+#[inline]
+fn kn_normal(cd90: Real, sin_ae: Real, finite: Real) -> Real {
+    cd90 * sin_ae * (1.0 / (0.56 + 0.44 * math::abs(sin_ae)) - finite)
 }
 
 /// Quarter-chord moment from the normal force: Cm = −Cn·(0.25 − 0.175·(1 − 2|αe|/π)).
@@ -239,8 +294,9 @@ pub fn kn_stall_normal(cd90: Real, alpha_e: Real, aspect_ratio: Real) -> Real {
 /// |αe| is limited to 90°: in reverse flow the centre of pressure is held at mid-chord.
 #[inline]
 fn kn_moment(cn: Real, alpha_e: Real) -> Real {
+    const TWO_OVER_PI: Real = 2.0 / PI;
     let ae = math::clamp(math::abs(alpha_e), 0.0, PI / 2.0);
-    -cn * (0.25 - 0.175 * (1.0 - 2.0 * ae / PI))
+    -cn * (0.25 - 0.175 * (1.0 - ae * TWO_OVER_PI))
 }
 
 /// The derived constants of a Khan & Nahon surface at one deflection.
@@ -254,44 +310,21 @@ struct KnSetup {
     cd90: Real,
 }
 
-/// What a Khan & Nahon surface needs that does not depend on the deflection: computed once per panel
-/// when an aircraft is validated, instead of every tick (τ alone takes an `acos` and a `sin`).
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
-pub(crate) struct KnFixed {
-    slope: Real,
-    tau: Real,
-    f: Real,
-}
-
-impl KnFixed {
-    /// The constants of `p`'s Khan & Nahon model (unused zeros for the spec model).
-    #[inline]
-    pub(crate) fn new(p: &AeroParams) -> Self {
-        if p.model != LiftModel::KhanNahon {
-            return Self::default();
-        }
-        let e = math::clamp(p.flap_fraction, 0.0, KN_MAX_FLAP_FRACTION);
-        Self {
-            slope: kn_corrected_slope(p.lift_slope, p.aspect_ratio),
-            tau: kn_flap_effectiveness(e),
-            f: math::clamp(1.0 - 0.5 * (e - 0.1) / 0.3, 0.0, 1.0),
-        }
-    }
-}
-
-fn kn_setup(p: &AeroParams, fixed: &KnFixed, delta: Real) -> KnSetup {
+/// REFERENCE §2.2's flap model at deflection `delta`. With ΔCl = a·τ·η·δ, the shifts
+/// α0' = α0 − ΔCl/a and αs±' = α0' + Clmax±/a simplify to α0 − τηδ and αs± − (1 − f)·τηδ: no
+/// division.
+#[inline]
+fn kn_setup(p: &AeroParams, k: &AeroConstants, delta: Real) -> KnSetup {
+    const SPREAD_PER_RAD: Real = KN_TRANSITION_SPREAD / KN_MAX_DEFLECTION;
     let delta = math::clamp(delta, -KN_MAX_DEFLECTION, KN_MAX_DEFLECTION);
-    let KnFixed { slope, tau, f } = *fixed;
-    let d_cl = slope * tau * kn_viscous_factor(delta) * delta;
-    let alpha0 = p.zero_lift_aoa - d_cl / slope;
-    let cl_max_high = slope * (p.stall_high - p.zero_lift_aoa) + f * d_cl;
-    let cl_max_low = slope * (p.stall_low - p.zero_lift_aoa) + f * d_cl;
-    let spread = KN_TRANSITION_SPREAD * delta / KN_MAX_DEFLECTION;
+    let shift = k.tau * kn_viscous_factor(delta) * delta;
+    let stall_shift = (1.0 - k.f) * shift;
+    let spread = SPREAD_PER_RAD * delta;
     KnSetup {
-        slope,
-        alpha0,
-        stall_high: alpha0 + cl_max_high / slope,
-        stall_low: alpha0 + cl_max_low / slope,
+        slope: k.slope,
+        alpha0: p.zero_lift_aoa - shift,
+        stall_high: p.stall_high - stall_shift,
+        stall_low: p.stall_low - stall_shift,
         width_high: KN_TRANSITION - spread,
         width_low: KN_TRANSITION + spread,
         cd90: kn_cd90(delta),
@@ -299,39 +332,40 @@ fn kn_setup(p: &AeroParams, fixed: &KnFixed, delta: Real) -> KnSetup {
 }
 
 /// The attached-flow (low angle) coefficients, also used to extrapolate across the transition.
-fn kn_low(p: &AeroParams, k: &KnSetup, alpha: Real) -> Coefficients {
-    let cl = k.slope * (alpha - k.alpha0);
-    let alpha_i = cl / (PI * p.aspect_ratio);
-    let ae = alpha - k.alpha0 - alpha_i;
-    let (s, c) = (math::sin(ae), math::cos(ae));
-    let ct = p.skin_friction * c;
-    let cn = (cl + ct * s) / c;
+#[inline]
+fn kn_low(p: &AeroParams, k: &AeroConstants, s: &KnSetup, alpha: Real) -> Coefficients {
+    let cl = s.slope * (alpha - s.alpha0);
+    let alpha_i = cl * k.inv_pi_ar;
+    let ae = alpha - s.alpha0 - alpha_i;
+    let (sin, cos) = math::sin_cos_poly(ae);
+    let ct = p.skin_friction * cos;
+    let cn = (cl + ct * sin) / cos;
     Coefficients {
         cl,
-        cd: cn * s + ct * c,
+        cd: cn * sin + ct * cos,
         cm: kn_moment(cn, ae),
     }
 }
 
 /// The stalled (normal-force) coefficients.
-fn kn_stalled(p: &AeroParams, k: &KnSetup, alpha: Real) -> Coefficients {
+fn kn_stalled(p: &AeroParams, k: &AeroConstants, s: &KnSetup, alpha: Real) -> Coefficients {
     let half_pi = PI / 2.0;
     let alpha_i = if alpha >= 0.0 {
-        let at_stall = k.slope * (k.stall_high - k.alpha0) / (PI * p.aspect_ratio);
-        let t = math::clamp((alpha - k.stall_high) / (half_pi - k.stall_high), 0.0, 1.0);
+        let at_stall = s.slope * (s.stall_high - s.alpha0) * k.inv_pi_ar;
+        let t = math::clamp((alpha - s.stall_high) / (half_pi - s.stall_high), 0.0, 1.0);
         at_stall * (1.0 - t)
     } else {
-        let at_stall = k.slope * (k.stall_low - k.alpha0) / (PI * p.aspect_ratio);
-        let t = math::clamp((alpha - k.stall_low) / (-half_pi - k.stall_low), 0.0, 1.0);
+        let at_stall = s.slope * (s.stall_low - s.alpha0) * k.inv_pi_ar;
+        let t = math::clamp((alpha - s.stall_low) / (-half_pi - s.stall_low), 0.0, 1.0);
         at_stall * (1.0 - t)
     };
-    let ae = alpha - k.alpha0 - alpha_i;
-    let (s, c) = (math::sin(ae), math::cos(ae));
-    let cn = kn_stall_normal(k.cd90, ae, p.aspect_ratio);
-    let ct = 0.5 * p.skin_friction * c;
+    let ae = alpha - s.alpha0 - alpha_i;
+    let (sin, cos) = math::sin_cos_poly(ae);
+    let cn = kn_normal(s.cd90, sin, k.finite);
+    let ct = 0.5 * p.skin_friction * cos;
     Coefficients {
-        cl: cn * c - ct * s,
-        cd: cn * s + ct * c,
+        cl: cn * cos - ct * sin,
+        cd: cn * sin + ct * cos,
         cm: kn_moment(cn, ae),
     }
 }
@@ -345,27 +379,34 @@ fn blend(a: Coefficients, b: Coefficients, t: Real) -> Coefficients {
 }
 
 /// REFERENCE §2.2.
+#[inline]
 fn khan_nahon_coefficients(
     p: &AeroParams,
-    fixed: &KnFixed,
+    k: &AeroConstants,
     alpha: Real,
     delta: Real,
 ) -> Coefficients {
-    let k = kn_setup(p, fixed, delta);
+    let s = kn_setup(p, k, delta);
     // Inclusive bounds: at exactly the stall angle the attached model holds, and the blend below
     // starts from the same value, so there is no jump there.
-    if alpha >= k.stall_low && alpha <= k.stall_high {
-        return kn_low(p, &k, alpha);
+    if alpha >= s.stall_low && alpha <= s.stall_high {
+        return kn_low(p, k, &s, alpha);
     }
-    if alpha > k.stall_high && alpha < k.stall_high + k.width_high {
-        let t = (alpha - k.stall_high) / k.width_high;
-        return blend(kn_low(p, &k, alpha), kn_stalled(p, &k, alpha), t);
+    kn_beyond_stall(p, k, &s, alpha)
+}
+
+/// [`khan_nahon_coefficients`] outside the attached range: the transition blends, then the stall.
+#[inline(never)]
+fn kn_beyond_stall(p: &AeroParams, k: &AeroConstants, s: &KnSetup, alpha: Real) -> Coefficients {
+    if alpha > s.stall_high && alpha < s.stall_high + s.width_high {
+        let t = (alpha - s.stall_high) / s.width_high;
+        return blend(kn_low(p, k, s, alpha), kn_stalled(p, k, s, alpha), t);
     }
-    if alpha < k.stall_low && alpha > k.stall_low - k.width_low {
-        let t = (k.stall_low - alpha) / k.width_low;
-        return blend(kn_low(p, &k, alpha), kn_stalled(p, &k, alpha), t);
+    if alpha < s.stall_low && alpha > s.stall_low - s.width_low {
+        let t = (s.stall_low - alpha) / s.width_low;
+        return blend(kn_low(p, k, s, alpha), kn_stalled(p, k, s, alpha), t);
     }
-    let mut c = kn_stalled(p, &k, alpha);
+    let mut c = kn_stalled(p, k, s, alpha);
     c.cd = c.cd.max(0.0);
     c
 }
@@ -450,6 +491,8 @@ pub fn surface_force(
 pub struct PanelAirflow {
     /// Unit airflow direction (zero when the flow is too slow or NaN).
     pub direction: Vec3,
+    /// |v|, m/s (zero when the flow is too slow or NaN).
+    pub speed: Real,
     /// |v|², m²/s².
     pub speed_sq: Real,
     /// Dynamic pressure q = ½·ρ·|v|², Pa (zero when the flow is too slow or NaN).
@@ -468,7 +511,8 @@ impl PanelAirflow {
         }
         let speed = math::sqrt(speed_sq);
         Self {
-            direction: airflow / speed,
+            direction: airflow * (1.0 / speed),
+            speed,
             speed_sq,
             dynamic_pressure: 0.5 * density * speed_sq,
             active: true,
@@ -488,45 +532,24 @@ pub fn surface_force_in(
     if !flow.active {
         return SurfaceForce::default();
     }
-    let fixed = KnFixed::new(p);
-    surface_force_at(p, &fixed, frame, flow, panel_angle(frame, flow), delta)
+    surface_force_at(p, &AeroConstants::new(p), frame, flow, delta)
 }
 
-/// The flow's components along the panel's normal and chord, and the angle of attack they make.
-#[derive(Clone, Copy, Debug, Default)]
-pub(crate) struct PanelAngle {
-    vn: Real,
-    vf: Real,
-    alpha: Real,
-}
-
-/// The first half of [`surface_force_in`] for an active flow: the angle of attack. The tick runs it
-/// for a batch of panels before the second half, so that the batch's `atan2` calls overlap.
-#[inline]
-pub(crate) fn panel_angle(frame: &SurfaceFrame, flow: &PanelAirflow) -> PanelAngle {
-    let v_hat = flow.direction;
-    let vn = v_hat.dot(&frame.normal);
-    let vf = v_hat.dot(&frame.forward);
-    PanelAngle {
-        vn,
-        vf,
-        alpha: math::atan2(-vn, vf),
-    }
-}
-
-/// The second half of [`surface_force_in`] for an active flow: coefficients and force.
+/// [`surface_force_in`] for an active flow, with the panel's constants already computed (`k` from
+/// [`AeroConstants::new`] of the same `p`).
 #[inline]
 pub(crate) fn surface_force_at(
     p: &AeroParams,
-    fixed: &KnFixed,
+    k: &AeroConstants,
     frame: &SurfaceFrame,
     flow: &PanelAirflow,
-    angle: PanelAngle,
     delta: Real,
 ) -> SurfaceForce {
-    let PanelAngle { vn, vf, alpha } = angle;
     let v_hat = flow.direction;
-    let coefficients = coefficients_with(p, fixed, alpha, delta);
+    let vn = v_hat.dot(&frame.normal);
+    let vf = v_hat.dot(&frame.forward);
+    let alpha = math::atan2_poly(-vn, vf);
+    let coefficients = coefficients_with(p, k, alpha, delta);
     let q = flow.dynamic_pressure;
     let qs = q * p.area;
 
@@ -534,12 +557,12 @@ pub(crate) fn surface_force_at(
     // flow (v·f < 0) positive Cl points away from n, which keeps Cl(α) one smooth curve over ±180°.
     let n_perp = frame.normal - v_hat * vn;
     let len = n_perp.norm();
-    let lift_dir = if len > LIFT_DIRECTION_EPS {
-        n_perp * (math::signum(vf) / len)
+    let lift = if len > LIFT_DIRECTION_EPS {
+        coefficients.cl * qs * (math::signum(vf) / len)
     } else {
-        Vec3::zeros()
+        0.0
     };
-    let force = (lift_dir * coefficients.cl - v_hat * coefficients.cd) * qs;
+    let force = n_perp * lift - v_hat * (coefficients.cd * qs);
     let torque = frame.span * (coefficients.cm * qs * p.chord);
     SurfaceForce {
         force,

@@ -450,8 +450,8 @@ pub struct Panel {
     pub half_chord: Vec3,
     /// Half the span along the span direction, body frame, m (for the debug extent).
     pub half_span: Vec3,
-    /// The Khan & Nahon constants of `aero`, computed once here rather than every tick.
-    pub(crate) kn: crate::aero::KnFixed,
+    /// The constants of `aero`'s lift model, computed once here rather than every tick.
+    pub(crate) constants: crate::aero::AeroConstants,
 }
 
 /// A validated aircraft: the definition plus everything precomputed for the tick.
@@ -649,7 +649,7 @@ impl AircraftDef {
                     axis: sd.control_axis,
                     half_chord: frame.forward * (0.5 * sd.chord),
                     half_span: frame.span * (0.5 * sd.span),
-                    kn: crate::aero::KnFixed::new(&aero),
+                    constants: crate::aero::AeroConstants::new(&aero),
                 });
             }
         }

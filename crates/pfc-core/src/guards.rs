@@ -125,6 +125,19 @@ pub fn guard_body(
     linear: Vec3,
     angular: Vec3,
 ) -> (Vec3, Vec3, GuardReport) {
+    let (linear, angular, _, report) = guard_body_oriented(position, orientation, linear, angular);
+    (linear, angular, report)
+}
+
+/// [`guard_body`], plus the orientation the tick may rotate by ([`guard_orientation`]'s answer):
+/// `None` exactly when the report says reset.
+pub(crate) fn guard_body_oriented(
+    position: &Vec3,
+    orientation: &Quat,
+    linear: Vec3,
+    angular: Vec3,
+) -> (Vec3, Vec3, Option<Quat>, GuardReport) {
+    let guarded = guard_orientation(orientation);
     let reason = if !math::is_finite_vec(&linear) {
         Some(ResetReason::NonFiniteVelocity)
     } else if linear.norm_squared() > RESET_SPEED_SQ {
@@ -133,7 +146,7 @@ pub fn guard_body(
         Some(ResetReason::NonFiniteAngularVelocity)
     } else if !math::is_finite_vec(position) {
         Some(ResetReason::NonFinitePosition)
-    } else if guard_orientation(orientation).is_none() {
+    } else if guarded.is_none() {
         Some(ResetReason::NonFiniteOrientation)
     } else {
         None
@@ -143,7 +156,7 @@ pub fn guard_body(
             reset: reason,
             ..Default::default()
         };
-        return (Vec3::zeros(), Vec3::zeros(), report);
+        return (Vec3::zeros(), Vec3::zeros(), None, report);
     }
     let (linear, linear_clamped) = clamp_length(linear, MAX_BODY_SPEED);
     let (angular, angular_clamped) = clamp_length(angular, MAX_ANGULAR_SPEED);
@@ -152,7 +165,7 @@ pub fn guard_body(
         angular_clamped,
         ..Default::default()
     };
-    (linear, angular, report)
+    (linear, angular, guarded, report)
 }
 
 /// Rule 4: the airspeed vector the aerodynamics may see.

@@ -1,11 +1,34 @@
 //! The scalar type, the vector types and the math shim.
 //!
-//! Every transcendental function the model calls goes through this file, so the same source builds
-//! with the platform's `libm` (feature `std`) or with the pure-Rust [`libm`](https://docs.rs/libm)
-//! crate (feature `libm`, for `no_std` targets). The pattern is glam's `src/f32/math.rs`: the core
-//! writes `math::sin(x)`, never `x.sin()`.
+//! Every transcendental function the model calls goes through this file. There are two kinds.
 //!
-//! When both features are on, `std` wins.
+//! **The shim** ([`sin`], [`cos`], [`asin`], [`acos`], [`atan2`], [`sqrt`], [`exp`], [`powf`]) calls
+//! the platform's libm through `std` (feature `std`), or the pure-Rust [`libm`](https://docs.rs/libm)
+//! crate (feature `libm`). When `libm` is on it is used for every shim function, even when `std` is
+//! on too, so that a deterministic build (pfc-rapier's `enhanced-determinism` turns `libm` on) does
+//! not depend on the platform's libm. [`sqrt`] is correctly rounded either way, so it gives the same
+//! bits with both. The pattern is glam's `src/f32/math.rs`: the core writes `math::sin(x)`, never
+//! `x.sin()`.
+//!
+//! **The polynomial kernels** ([`atan2_poly`], [`sin_cos_poly`], [`sin_cos_reduced`]) are what the
+//! tick uses on its hot path: a tick calls them a few dozen times, where a libm call costs as much as
+//! the rest of a panel's arithmetic. They use only `+ − × ÷` and comparisons, which IEEE 754 rounds
+//! the same way everywhere (Rust never fuses them into FMAs), so they give the same bits on every
+//! platform and with either feature. Their coefficients are minimax fits (Remez) of the classic
+//! shapes: `atan s = s + s·t·P(t)` with `t = s²` on `s ∈ [0, 1]` (8 coefficients), and
+//! `sin r = r + r·t·S(t)`, `cos r = 1 − t/2 + t²·C(t)` on `r ∈ [−π/4, π/4]` (3 coefficients each).
+//! Measured against `f64` references over dense sweeps (the tests in `tests/math_poly.rs`):
+//!
+//! | kernel | domain | max error |
+//! |---|---|---|
+//! | [`atan2_poly`] | all finite (y, x) | 1.8 ulp; 2.9e-7 rad absolute (near ±π, where 1 ulp is 2.4e-7) |
+//! | [`sin_cos_reduced`] | \|x\| ≤ π/4 | 1 ulp; 6e-8 absolute |
+//! | [`sin_cos_poly`] | \|x\| ≤ 8192 rad ([`POLY_TRIG_MAX_ARG`]) | 8e-8 absolute |
+//! | [`sin_cos_poly`] | beyond, NaN, ±∞ | the shim's [`sin`] and [`cos`] |
+//!
+//! For comparison, an `f32` itself resolves angles near π to 2.4e-7 rad; the aerodynamics never
+//! notice the difference from libm (the tests hold every aero value to the same tolerances as
+//! before), and the results stay deterministic.
 
 #[cfg(not(any(feature = "std", feature = "libm")))]
 compile_error!("pfc-core needs one of the features `std` or `libm` for its float math");
@@ -41,11 +64,11 @@ macro_rules! unary {
         $(#[$doc])*
         #[inline]
         pub fn $name(x: Real) -> Real {
-            #[cfg(feature = "std")]
+            #[cfg(not(feature = "libm"))]
             {
                 x.$std()
             }
-            #[cfg(not(feature = "std"))]
+            #[cfg(feature = "libm")]
             {
                 libm::$libm(x)
             }
@@ -68,14 +91,14 @@ unary! {
     exp => exp, expf;
 }
 
-/// Four-quadrant arc tangent of `y / x`, in radians in (−π, π].
+/// Four-quadrant arc tangent of `y / x`, in radians in (−π, π] (libm; see [`atan2_poly`]).
 #[inline]
 pub fn atan2(y: Real, x: Real) -> Real {
-    #[cfg(feature = "std")]
+    #[cfg(not(feature = "libm"))]
     {
         y.atan2(x)
     }
-    #[cfg(not(feature = "std"))]
+    #[cfg(feature = "libm")]
     {
         libm::atan2f(y, x)
     }
@@ -84,11 +107,11 @@ pub fn atan2(y: Real, x: Real) -> Real {
 /// `x` raised to the power `y`.
 #[inline]
 pub fn powf(x: Real, y: Real) -> Real {
-    #[cfg(feature = "std")]
+    #[cfg(not(feature = "libm"))]
     {
         x.powf(y)
     }
-    #[cfg(not(feature = "std"))]
+    #[cfg(feature = "libm")]
     {
         libm::powf(x, y)
     }
@@ -154,4 +177,145 @@ pub fn wrap_180(deg: Real) -> Real {
 #[inline]
 pub fn is_finite_vec(v: &Vec3) -> bool {
     v.x.is_finite() && v.y.is_finite() && v.z.is_finite()
+}
+
+/// π/2 split in two: `FRAC_PI_2_HI` is the `f32` nearest π/2 and `FRAC_PI_2_LO` what it misses.
+const FRAC_PI_2_HI: Real = core::f32::consts::FRAC_PI_2;
+const FRAC_PI_2_LO: Real = -4.371_139e-8;
+/// π split in two, as above.
+const PI_HI: Real = PI;
+const PI_LO: Real = -8.742_278e-8;
+
+/// Minimax coefficients of `(atan(s)/s − 1)/t` in `t = s²` on `s ∈ [0, 1]`, lowest power first
+/// (Remez, relative error 1.7e-8 before rounding to `f32`).
+const ATAN_COEFFS: [Real; 8] = [
+    -0.333_331_53,
+    0.199_937_73,
+    -0.142_110_55,
+    0.106_660_05,
+    -0.075_522_15,
+    0.043_211_866,
+    -0.016_367_93,
+    0.002_920_693,
+];
+
+/// `x` with the sign bit of `sign`.
+#[inline]
+fn with_sign_of(x: Real, sign: Real) -> Real {
+    Real::from_bits((x.to_bits() & 0x7fff_ffff) | (sign.to_bits() & 0x8000_0000))
+}
+
+/// `x`, negated when `flip`.
+#[inline]
+fn negate_if(x: Real, flip: bool) -> Real {
+    Real::from_bits(x.to_bits() ^ ((flip as u32) << 31))
+}
+
+/// Four-quadrant arc tangent of `y / x`, in radians in [−π, π], by a minimax polynomial.
+///
+/// Within 1.8 ulp (2.9e-7 rad near ±π) of the exact value for all finite arguments, and the same
+/// bits on every platform (see the [module docs](self)). Signs follow IEEE 754's `atan2`:
+/// `atan2_poly(±0, +0) = ±0`, `atan2_poly(±0, −0) = ±π`. A NaN argument gives NaN; two infinite
+/// arguments give NaN (libm gives a multiple of π/4).
+///
+/// ```
+/// use pfc_core::math::{atan2_poly, PI};
+/// assert!((atan2_poly(1.0, 1.0) - PI / 4.0).abs() < 1e-7);
+/// assert_eq!(atan2_poly(0.0, -1.0), PI);
+/// assert!((atan2_poly(-3.0, -4.0) - (-3.0f64).atan2(-4.0) as f32).abs() < 3e-7);
+/// ```
+#[inline]
+pub fn atan2_poly(y: Real, x: Real) -> Real {
+    let (ax, ay) = (abs(x), abs(y));
+    // Reduce to s = min/max ∈ [0, 1]; atan(1/s) = π/2 − atan(s).
+    let swap = ay > ax;
+    let (num, den) = if swap { (ax, ay) } else { (ay, ax) };
+    let s = num / den;
+    let s = if den == 0.0 { 0.0 } else { s };
+    let t = s * s;
+    let mut p = ATAN_COEFFS[7];
+    for c in ATAN_COEFFS[..7].iter().rev() {
+        p = p * t + c;
+    }
+    let a = s + s * (t * p);
+    let a = if swap {
+        (FRAC_PI_2_HI - a) + FRAC_PI_2_LO
+    } else {
+        a
+    };
+    let a = if x.is_sign_negative() {
+        (PI_HI - a) + PI_LO
+    } else {
+        a
+    };
+    with_sign_of(a, y)
+}
+
+/// Largest |x|, rad, that [`sin_cos_poly`] reduces itself; beyond it, it calls the shim's [`sin`]
+/// and [`cos`]. Up to here the three-part reduction by π/2 below is exact to `f32` rounding.
+pub const POLY_TRIG_MAX_ARG: Real = 8192.0;
+/// π/2 in three parts for Cody–Waite reduction: the first two have 8 and 11 significant bits, so
+/// `j·PIO2_1` and `j·PIO2_2` are exact for every quadrant number `j` up to [`POLY_TRIG_MAX_ARG`].
+const PIO2_1: Real = 1.570_312_5;
+const PIO2_2: Real = 4.837_513e-4;
+const PIO2_3: Real = 7.549_79e-8;
+/// 2/π.
+const FRAC_2_PI: Real = core::f32::consts::FRAC_2_PI;
+/// Minimax coefficients of `(sin(r)/r − 1)/t` in `t = r²` on `r ∈ [0, π/4]` (relative error 3.8e-9
+/// before rounding).
+const SIN_COEFFS: [Real; 3] = [-0.166_666_55, 0.008_332_161, -0.000_195_152_83];
+/// Minimax coefficients of `(cos(r) − 1 + t/2)/t²` in `t = r²` on `r ∈ [0, π/4]` (relative error
+/// 1.2e-10 before rounding).
+const COS_COEFFS: [Real; 3] = [0.041_666_646, -0.001_388_731_6, 2.443_315_7e-5];
+
+/// `(sin x, cos x)` for |x| ≤ π/4, by minimax polynomials, without argument reduction.
+///
+/// Within 1 ulp (6e-8) of the exact values, and the same bits on every platform. Outside ±π/4 the error
+/// grows quickly: use [`sin_cos_poly`] there. `sin_cos_reduced(−x)` is exactly
+/// `(−sin, cos)` of `sin_cos_reduced(x)`.
+///
+/// ```
+/// use pfc_core::math::sin_cos_reduced;
+/// let (s, c) = sin_cos_reduced(0.5);
+/// assert!((s - 0.5f32.sin()).abs() < 1e-7 && (c - 0.5f32.cos()).abs() < 1e-7);
+/// assert_eq!(sin_cos_reduced(0.0), (0.0, 1.0));
+/// ```
+#[inline]
+pub fn sin_cos_reduced(x: Real) -> (Real, Real) {
+    let t = x * x;
+    let s = x + x * (t * (SIN_COEFFS[0] + t * (SIN_COEFFS[1] + t * SIN_COEFFS[2])));
+    let c = 1.0 + (t * t * (COS_COEFFS[0] + t * (COS_COEFFS[1] + t * COS_COEFFS[2])) - 0.5 * t);
+    (s, c)
+}
+
+/// `(sin x, cos x)` by Cody–Waite reduction to ±π/4 and [`sin_cos_reduced`].
+///
+/// Within 8e-8 of the exact values for |x| ≤ [`POLY_TRIG_MAX_ARG`] (8192 rad), with the same bits
+/// on every platform; beyond that, and for NaN or infinity, it returns the shim's `(sin x, cos x)`.
+///
+/// ```
+/// use pfc_core::math::sin_cos_poly;
+/// let (s, c) = sin_cos_poly(2.5);
+/// assert!((s - 2.5f32.sin()).abs() < 2e-7 && (c - 2.5f32.cos()).abs() < 2e-7);
+/// assert!(sin_cos_poly(f32::NAN).0.is_nan());
+/// ```
+#[inline]
+pub fn sin_cos_poly(x: Real) -> (Real, Real) {
+    // NaN and ±∞ fail the test too.
+    let within = abs(x) <= POLY_TRIG_MAX_ARG;
+    if !within {
+        return (sin(x), cos(x));
+    }
+    // The nearest quadrant number j (|x·2/π| < 2^13: the cast is exact), and r = x − j·π/2.
+    let j = (x * FRAC_2_PI + with_sign_of(0.5, x)) as i32;
+    if j == 0 {
+        // r = x: the same bits as the general path below, sooner.
+        return sin_cos_reduced(x);
+    }
+    let jf = j as Real;
+    let r = ((x - jf * PIO2_1) - jf * PIO2_2) - jf * PIO2_3;
+    let (s, c) = sin_cos_reduced(r);
+    // sin(r + j·π/2): quadrants 1 and 3 swap sine and cosine; the signs follow the quadrant.
+    let (s, c) = if j & 1 != 0 { (c, s) } else { (s, c) };
+    (negate_if(s, j & 2 != 0), negate_if(c, (j + 1) & 2 != 0))
 }

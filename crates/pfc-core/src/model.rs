@@ -35,6 +35,9 @@ use crate::damping;
 use crate::engine::{self, EngineCommand, EngineState};
 use crate::guards::{self, GuardReport};
 use crate::math::{self, Quat, Real, Vec3};
+
+/// A 3×3 matrix of [`Real`]: the body-to-world rotation of one tick.
+type Mat3 = nalgebra::Matrix3<Real>;
 use crate::signals::Signals;
 use crate::wind::{WeatherSource, WindState};
 
@@ -48,8 +51,6 @@ pub const G_LOAD_SMOOTHING: Real = 0.1;
 pub const MS_TO_KMH: Real = 3.6;
 /// RPM to propeller degrees per second (360° per revolution / 60 s).
 pub const RPM_TO_DEG_PER_S: Real = 6.0;
-/// Panels the tick evaluates together (see the surfaces stage of [`step`]).
-const PANEL_BATCH: usize = 8;
 
 /// The rigid body as the physics engine sees it.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -289,7 +290,7 @@ pub fn step(
 ) {
     let def = aircraft.def();
     // 1. Guards.
-    let (v, w, guard) = guards::guard_body(
+    let (v, w, orientation, guard) = guards::guard_body_oriented(
         &body.position,
         &body.orientation,
         body.linear_velocity,
@@ -297,20 +298,21 @@ pub fn step(
     );
     out.guard = guard;
     out.linear_velocity = v;
-    out.clear_forces();
-    if guard.reset.is_some() {
+    let Some(q) = orientation else {
+        out.clear_forces();
         out.angular_velocity = Vec3::zeros();
         out.damping_multiplier = 1.0;
         out.ran = false;
         state.prev_velocity = None;
         return;
-    }
+    };
     out.ran = true;
     let dt = if dt.is_finite() && dt > 0.0 { dt } else { 0.0 };
     state.time += dt;
-    // The guard has checked that the orientation can be renormalized.
-    let q = guards::guard_orientation(&body.orientation).unwrap_or_else(Quat::identity);
     let pos = body.position;
+    // Body to world as a matrix: half the arithmetic of a quaternion rotation, for the points, the
+    // engine axis and the attitude signals.
+    let rot = q.to_rotation_matrix();
 
     // 2. Controls.
     let command = inputs.controls.clamped();
@@ -345,91 +347,72 @@ pub fn step(
     let airspeed = v_air.norm();
     let q_inv = q.inverse();
     let v_air_body = q_inv * v_air;
-    let w_body = q_inv * w;
-    let com_world = pos + q * aircraft.center_of_mass();
+    let com_world = pos + rot * aircraft.center_of_mass();
 
     // 5. Surfaces, and 6. fuselage drag.
-    let panels = aircraft.panels();
     let aero_on = airspeed > MIN_AERO_AIRSPEED;
     // With centre-of-mass airflow every panel sees the same air: prepare it once.
     let shared = aero::PanelAirflow::new(v_air_body, rho);
-    let shared_speed = panel_speed(&shared, rho);
-    let mut torque = Vec3::zeros();
-    let mut total = Vec3::zeros();
     let per_surface = def.airflow == AirflowMode::PerSurface;
-    // Panels go in batches, each in two passes: first every airflow and angle of attack, then
-    // coefficients, forces and outputs. The angles are independent, so the processor overlaps their
-    // `atan2` calls instead of waiting on each in turn. The numbers are the same as one pass.
+    let w_body = if per_surface {
+        q_inv * w
+    } else {
+        Vec3::zeros()
+    };
+    // The pitching-moment couples are summed in the body frame and turned to the world once.
+    let mut torque_body = Vec3::zeros();
+    let mut total = Vec3::zeros();
+    let panels = aircraft.panels();
     let slots = out.impulses.iter_mut().zip(out.surfaces.iter_mut());
-    let mut slots = slots.take(panels.len());
-    for batch in panels.chunks(PANEL_BATCH) {
-        let mut flows = [aero::PanelAirflow::default(); PANEL_BATCH];
-        let mut angles = [aero::PanelAngle::default(); PANEL_BATCH];
-        let mut deltas = [0.0; PANEL_BATCH];
-        for (k, p) in batch.iter().enumerate() {
-            deltas[k] = controls::deflection(
-                p.axis,
-                &applied,
-                aircraft.max_deflection(),
-                flap_rad,
-                p.mirrored,
-            );
-            let flow = if per_surface {
-                let f = guards::guard_airspeed(v_air_body + w_body.cross(&p.arm)).0;
-                flows[k] = aero::PanelAirflow::new(f, rho);
-                &flows[k]
-            } else {
-                &shared
-            };
-            if aero_on && flow.active {
-                angles[k] = aero::panel_angle(&p.frame, flow);
-            }
-        }
-        for (k, (p, (impulse, debug))) in batch.iter().zip(slots.by_ref()).enumerate() {
-            let delta = deltas[k];
-            let flow = if per_surface { &flows[k] } else { &shared };
-            let point = pos + q * p.position;
-            let (sf, panel_airspeed) = if aero_on && flow.active {
-                let speed = if per_surface {
-                    panel_speed(flow, rho)
-                } else {
-                    shared_speed
-                };
-                (
-                    aero::surface_force_at(&p.aero, &p.kn, &p.frame, flow, angles[k], delta),
-                    speed,
-                )
-            } else {
-                (SurfaceForce::default(), 0.0)
-            };
-            let force = q * sf.force;
-            total += force;
-            // Only Khan & Nahon panels make a couple; rotating a zero vector gives zero.
-            if sf.torque != Vec3::zeros() {
-                torque += q * sf.torque;
-            }
-            *impulse = Impulse {
-                impulse: force * dt,
-                point,
-            };
-            let (hc, hs) = (q * p.half_chord, q * p.half_span);
-            *debug = SurfaceDebug {
-                alpha_deg: math::deg(sf.alpha),
-                deflection_deg: math::deg(delta),
-                cl: sf.coefficients.cl,
-                cd: sf.coefficients.cd,
-                cm: sf.coefficients.cm,
-                airspeed: panel_airspeed,
-                force,
-                point,
-                corners: [
-                    point + hc + hs,
-                    point + hc - hs,
-                    point - hc - hs,
-                    point - hc + hs,
-                ],
-            };
-        }
+    for (p, (impulse, debug)) in panels.iter().zip(slots) {
+        let delta = controls::deflection(
+            p.axis,
+            &applied,
+            aircraft.max_deflection(),
+            flap_rad,
+            p.mirrored,
+        );
+        let own;
+        let flow = if per_surface {
+            let f = guards::guard_airspeed(v_air_body + w_body.cross(&p.arm)).0;
+            own = aero::PanelAirflow::new(f, rho);
+            &own
+        } else {
+            &shared
+        };
+        let (sf, panel_airspeed) = if aero_on && flow.active {
+            (
+                aero::surface_force_at(&p.aero, &p.constants, &p.frame, flow, delta),
+                flow.speed,
+            )
+        } else {
+            (SurfaceForce::default(), 0.0)
+        };
+        let force = q * sf.force;
+        total += force;
+        torque_body += sf.torque;
+        let point = pos + rot * p.position;
+        *impulse = Impulse {
+            impulse: force * dt,
+            point,
+        };
+        let (hc, hs) = (rot * p.half_chord, rot * p.half_span);
+        *debug = SurfaceDebug {
+            alpha_deg: math::deg(sf.alpha),
+            deflection_deg: math::deg(delta),
+            cl: sf.coefficients.cl,
+            cd: sf.coefficients.cd,
+            cm: sf.coefficients.cm,
+            airspeed: panel_airspeed,
+            force,
+            point,
+            corners: [
+                point + hc + hs,
+                point + hc - hs,
+                point - hc - hs,
+                point - hc + hs,
+            ],
+        };
     }
     let n_panels = panels.len();
     let drag = if aero_on {
@@ -442,7 +425,12 @@ pub fn step(
         impulse: drag * dt,
         point: com_world,
     };
-    out.torque_impulse = torque * dt;
+    // Only Khan & Nahon panels make a couple; rotating a zero vector gives zero.
+    out.torque_impulse = if torque_body != Vec3::zeros() {
+        (q * torque_body) * dt
+    } else {
+        Vec3::zeros()
+    };
     out.aero_force = total;
 
     // 7. Engines.
@@ -460,16 +448,17 @@ pub fn step(
         &mut out.engine_thrust,
     );
     out.thrust = tick.thrust;
-    let nose = q * -Vec3::z();
-    for (k, (mount, t)) in aircraft
+    let nose = -rot.matrix().column(2);
+    let engine_slots = out.impulses[n_panels + 1..].iter_mut();
+    for ((mount, t), slot) in aircraft
         .engine_mounts()
         .iter()
         .zip(out.engine_thrust.iter())
-        .enumerate()
+        .zip(engine_slots)
     {
-        out.impulses[n_panels + 1 + k] = Impulse {
+        *slot = Impulse {
             impulse: nose * (*t * dt),
-            point: pos + q * mount,
+            point: pos + rot * mount,
         };
     }
 
@@ -483,7 +472,7 @@ pub fn step(
         aircraft,
         state,
         &pos,
-        &q,
+        rot.matrix(),
         v,
         v_air_body,
         airspeed,
@@ -493,27 +482,12 @@ pub fn step(
     );
 }
 
-/// The airspeed at a panel for its debug data, m/s, recovered from q as the output always has.
-#[inline]
-fn panel_speed(flow: &aero::PanelAirflow, rho: Real) -> Real {
-    let q = if flow.active {
-        flow.dynamic_pressure
-    } else {
-        0.0
-    };
-    if q > 0.0 {
-        math::sqrt(2.0 * q / rho)
-    } else {
-        0.0
-    }
-}
-
 #[allow(clippy::too_many_arguments)]
 fn update_signals(
     aircraft: &Aircraft,
     state: &mut State,
     pos: &Vec3,
-    q: &Quat,
+    rot: &Mat3,
     v: Vec3,
     v_air_body: Vec3,
     airspeed: Real,
@@ -522,7 +496,9 @@ fn update_signals(
     dt: Real,
 ) {
     let def = aircraft.def();
-    let (fwd, right, up) = (q * -Vec3::z(), q * Vec3::x(), q * Vec3::y());
+    // The body axes in the world are the rotation's columns.
+    let (right, up) = (rot.column(0), rot.column(1));
+    let fwd = -rot.column(2);
     if let (Some(prev), true) = (state.prev_velocity, dt > 0.0) {
         let accel = (v - prev) / dt + Vec3::new(0.0, GRAVITY, 0.0);
         let raw = accel.dot(&up) / GRAVITY;
@@ -550,13 +526,16 @@ fn update_signals(
     s.rudder_angle_deg = -a.yaw * max_def_deg;
     s.aileron_angle_deg = a.roll * max_def_deg;
     s.flap_angle_deg = state.flap_angle_deg;
-    s.pitch_deg = math::deg(math::asin(math::clamp(fwd.y, -1.0, 1.0)));
-    s.bank_deg = math::deg(math::atan2(-right.y, up.y));
-    s.heading_deg = math::wrap_360(math::deg(math::atan2(fwd.x, -fwd.z)));
+    // asin(u.y) of a unit vector u is atan2(u.y, √(u.x² + u.z²)), and exact near ±90° too.
+    let horizontal = math::sqrt(fwd.x * fwd.x + fwd.z * fwd.z);
+    s.pitch_deg = math::deg(math::atan2_poly(fwd.y, horizontal));
+    s.bank_deg = math::deg(math::atan2_poly(-right.y, up.y));
+    s.heading_deg = math::wrap_360(math::deg(math::atan2_poly(fwd.x, -fwd.z)));
     s.throttle = a.throttle;
     if airspeed > MIN_AERO_AIRSPEED {
-        s.angle_of_attack_deg = math::deg(math::atan2(-v_air_body.y, -v_air_body.z));
-        s.sideslip_deg = math::deg(math::asin(math::clamp(v_air_body.x / airspeed, -1.0, 1.0)));
+        let (vx, vy, vz) = (v_air_body.x, v_air_body.y, v_air_body.z);
+        s.angle_of_attack_deg = math::deg(math::atan2_poly(-vy, -vz));
+        s.sideslip_deg = math::deg(math::atan2_poly(vx, math::sqrt(vy * vy + vz * vz)));
     } else {
         s.angle_of_attack_deg = 0.0;
         s.sideslip_deg = 0.0;

@@ -130,12 +130,13 @@ impl WindParams {
 }
 
 /// One axis of the gust signal, in [−1, 1].
+///
+/// The sines come from [`math::sin_cos_poly`] (within 8e-8 of libm's up to 8192 rad of phase, about
+/// 40 minutes of gust clock at the fastest component; libm's beyond).
 #[inline]
 pub fn gust_axis(t: Real, seed: Real) -> Real {
-    (math::sin(0.7 * t + seed)
-        + 0.6 * math::sin(1.7 * t + 2.3 * seed)
-        + 0.3 * math::sin(3.1 * t + 5.1 * seed))
-        / 1.9
+    let sin = |x: Real| math::sin_cos_poly(x).0;
+    (sin(0.7 * t + seed) + 0.6 * sin(1.7 * t + 2.3 * seed) + 0.3 * sin(3.1 * t + 5.1 * seed)) / 1.9
 }
 
 /// The wind state of one aircraft.
