@@ -138,7 +138,40 @@ pub struct Coefficients {
 /// `delta` is clamped to ±45° ([`MAX_DEFLECTION`]) here, whatever the caller passed.
 #[inline]
 pub fn coefficients(p: &AeroParams, alpha: Real, delta: Real) -> Coefficients {
-    coefficients_with(p, &AeroConstants::new(p), alpha, delta)
+    coefficients_with(p, &AeroConstants::new(p), Angle::new(alpha), delta)
+}
+
+/// An angle with its sine and cosine, so that angle sums need no trigonometry.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub(crate) struct Angle {
+    pub(crate) rad: Real,
+    pub(crate) sin: Real,
+    pub(crate) cos: Real,
+}
+
+impl Angle {
+    /// `rad` (any angle) with its sine and cosine from [`math::sin_cos_poly`].
+    #[inline]
+    fn new(rad: Real) -> Self {
+        let (sin, cos) = math::sin_cos_poly(rad);
+        Self { rad, sin, cos }
+    }
+
+    /// The same angle with its sine and cosine evaluated from it.
+    #[inline]
+    pub(crate) fn exact(self) -> Self {
+        Self::new(self.rad)
+    }
+
+    /// `self + other`, by the angle-addition formulas.
+    #[inline]
+    fn plus(self, other: Angle) -> Self {
+        Self {
+            rad: self.rad + other.rad,
+            sin: self.sin * other.cos + self.cos * other.sin,
+            cos: self.cos * other.cos - self.sin * other.sin,
+        }
+    }
 }
 
 /// What a panel's coefficients need that depends on its [`AeroParams`] only: computed once per panel
@@ -189,33 +222,49 @@ impl AeroConstants {
 }
 
 /// [`coefficients`] with the constants already computed (`k` must come from
-/// [`AeroConstants::new`] of the same `p`).
+/// [`AeroConstants::new`] of the same `p`) and the angle of attack with its sine and cosine.
 #[inline]
-fn coefficients_with(p: &AeroParams, k: &AeroConstants, alpha: Real, delta: Real) -> Coefficients {
+pub(crate) fn coefficients_with(
+    p: &AeroParams,
+    k: &AeroConstants,
+    alpha: Angle,
+    delta: Real,
+) -> Coefficients {
     let delta = math::clamp(delta, -MAX_DEFLECTION, MAX_DEFLECTION);
     match p.model {
         LiftModel::Spec => spec_coefficients(p, k, alpha, delta),
-        LiftModel::KhanNahon => khan_nahon_coefficients(p, k, alpha, delta),
+        LiftModel::KhanNahon => khan_nahon_coefficients(p, k, alpha.rad, delta),
     }
 }
 
-/// REFERENCE §2.1, steps 4 to 6.
+/// REFERENCE §2.1, steps 4 to 6. The sine and cosine of α_eff = α + δ·E come from those of α and of
+/// δ·E (|δ·E| ≤ 45°, where [`math::sin_cos_reduced`] needs no argument reduction) by angle addition.
 #[inline]
-fn spec_coefficients(p: &AeroParams, k: &AeroConstants, alpha: Real, delta: Real) -> Coefficients {
-    let a_eff = alpha + delta * p.flap_fraction;
-    let (sin, cos) = math::sin_cos_poly(a_eff);
-    let cl = if a_eff >= p.stall_low && a_eff <= p.stall_high {
-        p.lift_slope * (a_eff - p.zero_lift_aoa)
+fn spec_coefficients(p: &AeroParams, k: &AeroConstants, alpha: Angle, delta: Real) -> Coefficients {
+    let flap = delta * p.flap_fraction;
+    let a_eff = if flap == 0.0 {
+        alpha
     } else {
-        let stall = if a_eff > p.stall_high {
+        let (sin, cos) = math::sin_cos_reduced(flap);
+        alpha.plus(Angle {
+            rad: flap,
+            sin,
+            cos,
+        })
+    };
+    let a = a_eff.rad;
+    let cl = if a >= p.stall_low && a <= p.stall_high {
+        p.lift_slope * (a - p.zero_lift_aoa)
+    } else {
+        let stall = if a > p.stall_high {
             p.stall_high
         } else {
             p.stall_low
         };
         let cl_stall = p.lift_slope * (stall - p.zero_lift_aoa);
-        let past = math::abs(a_eff - stall);
+        let past = math::abs(a - stall);
         // The flat plate's 2·sin α·cos α = sin 2α.
-        let flat = 2.0 * sin * cos;
+        let flat = 2.0 * a_eff.sin * a_eff.cos;
         if past >= SPEC_STALL_BLEND {
             flat
         } else {
@@ -223,9 +272,10 @@ fn spec_coefficients(p: &AeroParams, k: &AeroConstants, alpha: Real, delta: Real
             b * cl_stall + (1.0 - b) * flat
         }
     };
+    let s = a_eff.sin;
     Coefficients {
         cl,
-        cd: p.skin_friction + cl * cl * k.induced + p.post_stall_drag * sin * sin,
+        cd: p.skin_friction + cl * cl * k.induced + p.post_stall_drag * s * s,
         cm: 0.0,
     }
 }
@@ -545,30 +595,84 @@ pub(crate) fn surface_force_at(
     flow: &PanelAirflow,
     delta: Real,
 ) -> SurfaceForce {
-    let v_hat = flow.direction;
-    let vn = v_hat.dot(&frame.normal);
-    let vf = v_hat.dot(&frame.forward);
-    let alpha = math::atan2_poly(-vn, vf);
+    let v = flow.direction;
+    let (vn, vf, alpha) = flow_angle(&v, &frame.normal, &frame.forward);
     let coefficients = coefficients_with(p, k, alpha, delta);
     let q = flow.dynamic_pressure;
     let qs = q * p.area;
-
-    // Lift lies in the plane of v̂ and n, perpendicular to v̂. Its sign follows the chord: in reverse
-    // flow (v·f < 0) positive Cl points away from n, which keeps Cl(α) one smooth curve over ±180°.
-    let n_perp = frame.normal - v_hat * vn;
-    let len = n_perp.norm();
-    let lift = if len > LIFT_DIRECTION_EPS {
-        coefficients.cl * qs * (math::signum(vf) / len)
-    } else {
-        0.0
-    };
-    let force = n_perp * lift - v_hat * (coefficients.cd * qs);
-    let torque = frame.span * (coefficients.cm * qs * p.chord);
+    let (force, torque) = panel_force(
+        &v,
+        &frame.normal,
+        &frame.span,
+        (vn, vf),
+        &coefficients,
+        qs,
+        p.chord,
+    );
     SurfaceForce {
         force,
         torque,
-        alpha,
+        alpha: alpha.rad,
         coefficients,
         dynamic_pressure: q,
     }
+}
+
+/// Below this length of the airflow direction's chord-and-normal part, the sine and cosine of α come
+/// from α itself rather than from the ratio of the parts (the flow runs almost along the span).
+const ALPHA_FROM_PARTS_MIN: Real = 1.0e-6;
+
+/// The unit airflow `v`'s parts v·n and v·f along a panel's normal `n` and chord `f`, and the angle
+/// of attack α = atan2(−v·n, v·f) they make, with its sine −v·n/r and cosine v·f/r,
+/// r = √((v·n)² + (v·f)²): exact identities, so no sine or cosine to evaluate.
+///
+/// This and [`panel_force`] are shared by [`surface_force_in`], one panel at a time, and the tick,
+/// which runs them over a batch of panels in vector registers: the same bits either way.
+#[inline]
+pub(crate) fn flow_angle(v: &Vec3, n: &Vec3, f: &Vec3) -> (Real, Real, Angle) {
+    let (vn, vf, alpha, from_parts) = flow_angle_parts(v, n, f);
+    (vn, vf, if from_parts { alpha } else { alpha.exact() })
+}
+
+/// [`flow_angle`] without its rare branch, for vector lanes: the sine and cosine are the identities'
+/// even when r is too short for them, and the flag says whether they hold; where it does not,
+/// [`Angle::exact`] gives what [`flow_angle`] would.
+#[inline(always)]
+pub(crate) fn flow_angle_parts(v: &Vec3, n: &Vec3, f: &Vec3) -> (Real, Real, Angle, bool) {
+    let vn = v.dot(n);
+    let vf = v.dot(f);
+    let rad = math::atan2_poly(-vn, vf);
+    let r = math::sqrt(vn * vn + vf * vf);
+    let inv = 1.0 / r;
+    let alpha = Angle {
+        rad,
+        sin: -vn * inv,
+        cos: vf * inv,
+    };
+    (vn, vf, alpha, r > ALPHA_FROM_PARTS_MIN)
+}
+
+/// A panel's force and couple from its coefficients: lift along the part of the normal `n`
+/// perpendicular to the unit airflow `v`, drag along −v, the couple along the span; `parts` is
+/// [`flow_angle`]'s `(v·n, v·f)` and `qs` = q·S.
+#[inline]
+pub(crate) fn panel_force(
+    v: &Vec3,
+    n: &Vec3,
+    span: &Vec3,
+    (vn, vf): (Real, Real),
+    c: &Coefficients,
+    qs: Real,
+    chord: Real,
+) -> (Vec3, Vec3) {
+    // Lift lies in the plane of v̂ and n, perpendicular to v̂. Its sign follows the chord: in reverse
+    // flow (v·f < 0) positive Cl points away from n, which keeps Cl(α) one smooth curve over ±180°.
+    let n_perp = n - v * vn;
+    let len = n_perp.norm();
+    // Computed before the test, which then only selects: no branch in a vector lane.
+    let lift = c.cl * qs * (math::signum(vf) / len);
+    let lift = if len > LIFT_DIRECTION_EPS { lift } else { 0.0 };
+    let force = n_perp * lift - v * (c.cd * qs);
+    let torque = span * (c.cm * qs * chord);
+    (force, torque)
 }

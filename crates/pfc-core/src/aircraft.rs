@@ -462,6 +462,7 @@ pub struct Aircraft {
     engine_mounts: Vec<Vec3>,
     center_of_mass: Vec3,
     max_deflection: Real,
+    lanes: Vec<crate::model::PanelLanes>,
 }
 
 impl Aircraft {
@@ -484,6 +485,11 @@ impl Aircraft {
     /// Deflection at full stick, rad.
     pub fn max_deflection(&self) -> Real {
         self.max_deflection
+    }
+    /// The panels' geometry in the tick's vector lanes, one entry per [`crate::model::LANES`]
+    /// panels.
+    pub(crate) fn panel_lanes(&self) -> &[crate::model::PanelLanes] {
+        &self.lanes
     }
     /// Number of engines.
     pub fn engine_count(&self) -> usize {
@@ -673,6 +679,7 @@ impl AircraftDef {
         };
         Ok(Aircraft {
             def: self.clone(),
+            lanes: crate::model::PanelLanes::build(&panels),
             panels,
             engine_mounts,
             center_of_mass: com,

@@ -21,7 +21,7 @@
 //!
 //! | kernel | domain | max error |
 //! |---|---|---|
-//! | [`atan2_poly`] | all finite (y, x) | 1.8 ulp; 2.9e-7 rad absolute (near ±π, where 1 ulp is 2.4e-7) |
+//! | [`atan2_poly`] | all finite (y, x) | 1.8 ulp; 3.0e-7 rad absolute (near ±π, where 1 ulp is 2.4e-7) |
 //! | [`sin_cos_reduced`] | \|x\| ≤ π/4 | 1 ulp; 6e-8 absolute |
 //! | [`sin_cos_poly`] | \|x\| ≤ 8192 rad ([`POLY_TRIG_MAX_ARG`]) | 8e-8 absolute |
 //! | [`sin_cos_poly`] | beyond, NaN, ±∞ | the shim's [`sin`] and [`cos`] |
@@ -150,7 +150,8 @@ pub fn signum(x: Real) -> Real {
 /// An angle in degrees wrapped to `[0, 360)`.
 #[inline]
 pub fn wrap_360(deg: Real) -> Real {
-    // Fast path, same result: `%` (a software fmod) returns x itself for |x| < 360.
+    // Fast paths, same result: `%` (a software fmod) returns x itself for |x| < 360, and x − 360
+    // (exact, by Sterbenz's lemma) for 360 ≤ x < 720, where a propeller angle lands every few ticks.
     if deg > -360.0 && deg < 360.0 {
         return if deg < 0.0 {
             let d = deg + 360.0;
@@ -158,6 +159,9 @@ pub fn wrap_360(deg: Real) -> Real {
         } else {
             deg
         };
+    }
+    if (360.0..720.0).contains(&deg) {
+        return deg - 360.0;
     }
     let mut d = deg % 360.0;
     if d < 0.0 {
@@ -205,15 +209,9 @@ fn with_sign_of(x: Real, sign: Real) -> Real {
     Real::from_bits((x.to_bits() & 0x7fff_ffff) | (sign.to_bits() & 0x8000_0000))
 }
 
-/// `x`, negated when `flip`.
-#[inline]
-fn negate_if(x: Real, flip: bool) -> Real {
-    Real::from_bits(x.to_bits() ^ ((flip as u32) << 31))
-}
-
 /// Four-quadrant arc tangent of `y / x`, in radians in [−π, π], by a minimax polynomial.
 ///
-/// Within 1.8 ulp (2.9e-7 rad near ±π) of the exact value for all finite arguments, and the same
+/// Within 1.8 ulp (3.0e-7 rad near ±π) of the exact value for all finite arguments, and the same
 /// bits on every platform (see the [module docs](self)). Signs follow IEEE 754's `atan2`:
 /// `atan2_poly(±0, +0) = ±0`, `atan2_poly(±0, −0) = ±π`. A NaN argument gives NaN; two infinite
 /// arguments give NaN (libm gives a multiple of π/4).
@@ -233,10 +231,14 @@ pub fn atan2_poly(y: Real, x: Real) -> Real {
     let s = num / den;
     let s = if den == 0.0 { 0.0 } else { s };
     let t = s * s;
-    let mut p = ATAN_COEFFS[7];
-    for c in ATAN_COEFFS[..7].iter().rev() {
-        p = p * t + c;
-    }
+    // Estrin's scheme: the same polynomial as Horner's, in a third of the dependent steps.
+    let c = &ATAN_COEFFS;
+    let (t2, t4) = (t * t, (t * t) * (t * t));
+    let p01 = c[0] + c[1] * t;
+    let p23 = c[2] + c[3] * t;
+    let p45 = c[4] + c[5] * t;
+    let p67 = c[6] + c[7] * t;
+    let p = (p01 + p23 * t2) + (p45 + p67 * t2) * t4;
     let a = s + s * (t * p);
     let a = if swap {
         (FRAC_PI_2_HI - a) + FRAC_PI_2_LO
@@ -249,6 +251,14 @@ pub fn atan2_poly(y: Real, x: Real) -> Real {
         a
     };
     with_sign_of(a, y)
+}
+
+/// [`atan2_poly`] of every pair `(ys[k], xs[k])` into `out[k]`, side by side in vector registers.
+#[inline]
+pub(crate) fn atan2_batch<const N: usize>(ys: &[Real; N], xs: &[Real; N], out: &mut [Real; N]) {
+    for k in 0..N {
+        out[k] = atan2_poly(ys[k], xs[k]);
+    }
 }
 
 /// Largest |x|, rad, that [`sin_cos_poly`] reduces itself; beyond it, it calls the shim's [`sin`]
@@ -304,18 +314,56 @@ pub fn sin_cos_poly(x: Real) -> (Real, Real) {
     // NaN and ±∞ fail the test too.
     let within = abs(x) <= POLY_TRIG_MAX_ARG;
     if !within {
-        return (sin(x), cos(x));
+        return sin_cos_shim(x);
     }
-    // The nearest quadrant number j (|x·2/π| < 2^13: the cast is exact), and r = x − j·π/2.
-    let j = (x * FRAC_2_PI + with_sign_of(0.5, x)) as i32;
-    if j == 0 {
-        // r = x: the same bits as the general path below, sooner.
+    if abs(x) <= QUARTER_PI_BELOW {
+        // Quadrant 0, where the reduction below leaves x as it is: the same bits, sooner.
         return sin_cos_reduced(x);
     }
-    let jf = j as Real;
+    sin_cos_bounded(x)
+}
+
+/// The shim's `(sin x, cos x)`: [`sin_cos_poly`]'s rare way out, kept out of its callers' code.
+#[cold]
+#[inline(never)]
+fn sin_cos_shim(x: Real) -> (Real, Real) {
+    (sin(x), cos(x))
+}
+
+/// 1.5·2²³: adding it to |y| < 2²² rounds y to an integer, which then sits in the low mantissa bits.
+const ROUND_MAGIC: Real = 12_582_912.0;
+/// The largest |x| whose quadrant number is surely 0 (a little below π/4).
+const QUARTER_PI_BELOW: Real = 0.785;
+
+/// [`sin_cos_poly`] for |x| ≤ [`POLY_TRIG_MAX_ARG`], without the test and without a branch, so that
+/// a loop over many arguments runs them side by side in vector registers; the same bits.
+#[inline]
+pub(crate) fn sin_cos_bounded(x: Real) -> (Real, Real) {
+    // The nearest quadrant number j of x (ties to even), as a float and in the low bits of `t`.
+    let t = x * FRAC_2_PI + ROUND_MAGIC;
+    let jf = t - ROUND_MAGIC;
+    let j = t.to_bits();
     let r = ((x - jf * PIO2_1) - jf * PIO2_2) - jf * PIO2_3;
     let (s, c) = sin_cos_reduced(r);
     // sin(r + j·π/2): quadrants 1 and 3 swap sine and cosine; the signs follow the quadrant.
-    let (s, c) = if j & 1 != 0 { (c, s) } else { (s, c) };
-    (negate_if(s, j & 2 != 0), negate_if(c, (j + 1) & 2 != 0))
+    let odd = j & 1 != 0;
+    let (s, c) = (if odd { c } else { s }, if odd { s } else { c });
+    (
+        Real::from_bits(s.to_bits() ^ ((j & 2) << 30)),
+        Real::from_bits(c.to_bits() ^ ((j.wrapping_add(1) & 2) << 30)),
+    )
+}
+
+/// `sin x` for every `x` of `xs` into `out`, as [`sin_cos_poly`] gives it, side by side.
+#[inline]
+pub(crate) fn sin_batch<const N: usize>(xs: &[Real; N], out: &mut [Real; N]) {
+    if xs.iter().all(|x| abs(*x) <= POLY_TRIG_MAX_ARG) {
+        for (o, x) in out.iter_mut().zip(xs) {
+            *o = sin_cos_bounded(*x).0;
+        }
+    } else {
+        for (o, x) in out.iter_mut().zip(xs) {
+            *o = sin_cos_poly(*x).0;
+        }
+    }
 }

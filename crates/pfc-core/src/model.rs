@@ -28,8 +28,8 @@
 
 use alloc::vec::Vec;
 
-use crate::aero::{self, SurfaceForce};
-use crate::aircraft::{Aircraft, AirflowMode};
+use crate::aero::{self, Coefficients};
+use crate::aircraft::{Aircraft, AirflowMode, Panel};
 use crate::controls::{self, ControlInputs};
 use crate::damping;
 use crate::engine::{self, EngineCommand, EngineState};
@@ -38,7 +38,7 @@ use crate::math::{self, Quat, Real, Vec3};
 
 /// A 3×3 matrix of [`Real`]: the body-to-world rotation of one tick.
 type Mat3 = nalgebra::Matrix3<Real>;
-use crate::signals::Signals;
+use crate::signals::{Signals, safe_num};
 use crate::wind::{WeatherSource, WindState};
 
 /// Below this airspeed no aerodynamic force is computed, m/s (REFERENCE §5).
@@ -117,7 +117,8 @@ pub struct Impulse {
     pub point: Vec3,
 }
 
-/// What one panel did this tick.
+/// What one panel did this tick. Its extent (the corners a debug draw outlines) comes on demand from
+/// [`Output::panel_corners`], so that ticks nobody draws do not pay for it.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct SurfaceDebug {
     /// Angle of attack, deg.
@@ -136,8 +137,6 @@ pub struct SurfaceDebug {
     pub force: Vec3,
     /// Panel centre, world frame, m.
     pub point: Vec3,
-    /// The panel's extent, world frame, m: centre ± chord/2 ± span/2, in outline order.
-    pub corners: [Vec3; 4],
 }
 
 /// The per-aircraft state the model carries between ticks.
@@ -217,6 +216,8 @@ pub struct Output {
     pub guard: GuardReport,
     /// Per-panel debug data, in the order of [`Aircraft::panels`].
     pub surfaces: Vec<SurfaceDebug>,
+    /// The body orientation the last tick that ran used (body to world, renormalized by the guard).
+    pub orientation: Quat,
     /// False when the tick was skipped by a guard reset.
     pub ran: bool,
 }
@@ -240,8 +241,45 @@ impl Output {
             aero_force: Vec3::zeros(),
             guard: GuardReport::default(),
             surfaces: alloc::vec![SurfaceDebug::default(); panels],
+            orientation: Quat::identity(),
             ran: false,
         }
+    }
+
+    /// The extent of panel `i` at the last tick's pose, world frame, m: the quad centre ± chord/2 ±
+    /// span/2, in outline order (REFERENCE §2.3). `aircraft` must be the one this output belongs to.
+    ///
+    /// ```
+    /// use pfc_core::aircraft::{AircraftDef, SurfaceDef};
+    /// use pfc_core::model::{step, BodyState, Environment, Inputs, Output, State};
+    /// use pfc_core::wind::ConstantWind;
+    /// use pfc_core::math::Vec3;
+    /// let mut def = AircraftDef::default();
+    /// def.surfaces.push(SurfaceDef { position: [4.0, 0.0, 0.0], chord: 1.5, span: 5.5, ..Default::default() });
+    /// let aircraft = def.validate().unwrap();
+    /// let (mut state, mut out) = (State::new(&aircraft), Output::new(&aircraft));
+    /// let body = BodyState { position: Vec3::new(0.0, 500.0, 0.0), ..Default::default() };
+    /// let mut calm = ConstantWind::calm();
+    /// let mut env = Environment { weather: &mut calm, agl: 500.0 };
+    /// step(&aircraft, &mut state, &body, &Inputs::default(), &mut env, 1.0 / 60.0, &mut out);
+    /// // Level: chord along −Z, span along +X, centred on the panel at (4, 500, 0).
+    /// let c = out.panel_corners(&aircraft, 0);
+    /// assert!((c[0] - Vec3::new(4.0 + 2.75, 500.0, -0.75)).norm() < 1e-5);
+    /// assert!((c[2] - Vec3::new(4.0 - 2.75, 500.0, 0.75)).norm() < 1e-5);
+    /// ```
+    pub fn panel_corners(&self, aircraft: &Aircraft, i: usize) -> [Vec3; 4] {
+        let p = &aircraft.panels()[i];
+        let point = self.surfaces[i].point;
+        let (hc, hs) = (
+            self.orientation * p.half_chord,
+            self.orientation * p.half_span,
+        );
+        [
+            point + hc + hs,
+            point + hc - hs,
+            point - hc - hs,
+            point - hc + hs,
+        ]
     }
 
     fn clear_forces(&mut self) {
@@ -307,6 +345,7 @@ pub fn step(
         return;
     };
     out.ran = true;
+    out.orientation = q;
     let dt = if dt.is_finite() && dt > 0.0 { dt } else { 0.0 };
     state.time += dt;
     let pos = body.position;
@@ -359,60 +398,62 @@ pub fn step(
     } else {
         Vec3::zeros()
     };
+    let frame = TickFrame {
+        rotation: q,
+        matrix: *rot.matrix(),
+        position: pos,
+        dt,
+    };
+    // Every lane starts with the shared airflow (none below MIN_AERO_AIRSPEED).
+    let mut shared_lanes = LaneFlow::default();
+    if aero_on && !per_surface {
+        for k in 0..LANES {
+            shared_lanes.set(k, &shared);
+        }
+    }
     // The pitching-moment couples are summed in the body frame and turned to the world once.
     let mut torque_body = Vec3::zeros();
     let mut total = Vec3::zeros();
     let panels = aircraft.panels();
     let slots = out.impulses.iter_mut().zip(out.surfaces.iter_mut());
-    for (p, (impulse, debug)) in panels.iter().zip(slots) {
-        let delta = controls::deflection(
-            p.axis,
-            &applied,
-            aircraft.max_deflection(),
-            flap_rad,
-            p.mirrored,
-        );
-        let own;
-        let flow = if per_surface {
-            let f = guards::guard_airspeed(v_air_body + w_body.cross(&p.arm)).0;
-            own = aero::PanelAirflow::new(f, rho);
-            &own
-        } else {
-            &shared
-        };
-        let (sf, panel_airspeed) = if aero_on && flow.active {
-            (
-                aero::surface_force_at(&p.aero, &p.constants, &p.frame, flow, delta),
-                flow.speed,
-            )
-        } else {
-            (SurfaceForce::default(), 0.0)
-        };
-        let force = q * sf.force;
-        total += force;
-        torque_body += sf.torque;
-        let point = pos + rot * p.position;
-        *impulse = Impulse {
-            impulse: force * dt,
-            point,
-        };
-        let (hc, hs) = (rot * p.half_chord, rot * p.half_span);
-        *debug = SurfaceDebug {
-            alpha_deg: math::deg(sf.alpha),
-            deflection_deg: math::deg(delta),
-            cl: sf.coefficients.cl,
-            cd: sf.coefficients.cd,
-            cm: sf.coefficients.cm,
-            airspeed: panel_airspeed,
-            force,
-            point,
-            corners: [
-                point + hc + hs,
-                point + hc - hs,
-                point - hc - hs,
-                point - hc + hs,
-            ],
-        };
+    let mut slots = slots.take(panels.len());
+    for (batch, lanes) in panels.chunks(LANES).zip(aircraft.panel_lanes()) {
+        let mut flow = shared_lanes;
+        let mut deltas = [0.0; LANES];
+        for (k, p) in batch.iter().enumerate() {
+            deltas[k] = controls::deflection(
+                p.axis,
+                &applied,
+                aircraft.max_deflection(),
+                flap_rad,
+                p.mirrored,
+            );
+            if per_surface && aero_on {
+                let f = guards::guard_airspeed(v_air_body + w_body.cross(&p.arm)).0;
+                flow.set(k, &aero::PanelAirflow::new(f, rho));
+            }
+        }
+        let o = lanes.evaluate(batch, &flow, &deltas, &frame);
+        for (k, (impulse, debug)) in slots.by_ref().take(batch.len()).enumerate() {
+            let force = Vec3::new(o.force[0][k], o.force[1][k], o.force[2][k]);
+            let point = Vec3::new(o.point[0][k], o.point[1][k], o.point[2][k]);
+            total += force;
+            torque_body += Vec3::new(o.torque[0][k], o.torque[1][k], o.torque[2][k]);
+            *impulse = Impulse {
+                impulse: Vec3::new(o.impulse[0][k], o.impulse[1][k], o.impulse[2][k]),
+                point,
+            };
+            *debug = SurfaceDebug {
+                alpha_deg: math::deg(o.alpha[k]),
+                deflection_deg: math::deg(deltas[k]),
+                cl: o.cl[k],
+                cd: o.cd[k],
+                cm: o.cm[k],
+                airspeed: flow.speed[k],
+                force,
+                point,
+            };
+        }
     }
     let n_panels = panels.len();
     let drag = if aero_on {
@@ -509,13 +550,37 @@ fn update_signals(
     let max_rpm = def.engine.max_rpm;
     let max_def_deg = def.max_control_deflection_deg;
     let a = state.applied;
+    // The five angles side by side. asin(u.y) of a unit vector u is atan2(u.y, √(u.x² + u.z²)), and
+    // exact near ±90° too; so is the sideslip's asin(v.x/|v|).
+    let (vx, vy, vz) = (v_air_body.x, v_air_body.y, v_air_body.z);
+    let ys = [fwd.y, -right.y, fwd.x, -vy, vx, 0.0, 0.0, 0.0];
+    let xs = [
+        math::sqrt(fwd.x * fwd.x + fwd.z * fwd.z),
+        up.y,
+        -fwd.z,
+        -vz,
+        math::sqrt(vy * vy + vz * vz),
+        1.0,
+        1.0,
+        1.0,
+    ];
+    let mut angles = [0.0; 8];
+    math::atan2_batch(&ys, &xs, &mut angles);
+    let [pitch, bank, heading, aoa, sideslip, ..] = angles.map(math::deg);
+    let aero = airspeed > MIN_AERO_AIRSPEED;
+
+    // SafeNum, where it can bite. The guards keep the velocities finite and below 600 m/s and the
+    // inputs are clamped, so speeds, control angles, RPM fractions and the atan2 angles are finite
+    // and far inside SafeNum's limits by construction; altitude, AGL and gLoad are not (a body at
+    // 10¹² m, a huge AGL from the caller, a tiny dt), nor are propeller angles (a huge dt). Debug
+    // builds check that the full `sanitize` would change nothing.
     let s = &mut state.signals;
     s.airspeed_kmh = MS_TO_KMH * airspeed;
     s.groundspeed_kmh = MS_TO_KMH * math::sqrt(v.x * v.x + v.z * v.z);
-    s.altitude_m = pos.y;
-    s.altitude_agl_m = agl;
+    s.altitude_m = safe_num(pos.y);
+    s.altitude_agl_m = safe_num(agl);
     s.climb_rate_ms = v.y;
-    s.g_load = state.g_load;
+    s.g_load = safe_num(state.g_load);
     s.rpm = mean_rpm / max_rpm;
     s.main_rotor_rpm_scaled = if mean_rpm > 1.0 {
         0.45 + 0.55 * mean_rpm / max_rpm
@@ -526,20 +591,12 @@ fn update_signals(
     s.rudder_angle_deg = -a.yaw * max_def_deg;
     s.aileron_angle_deg = a.roll * max_def_deg;
     s.flap_angle_deg = state.flap_angle_deg;
-    // asin(u.y) of a unit vector u is atan2(u.y, √(u.x² + u.z²)), and exact near ±90° too.
-    let horizontal = math::sqrt(fwd.x * fwd.x + fwd.z * fwd.z);
-    s.pitch_deg = math::deg(math::atan2_poly(fwd.y, horizontal));
-    s.bank_deg = math::deg(math::atan2_poly(-right.y, up.y));
-    s.heading_deg = math::wrap_360(math::deg(math::atan2_poly(fwd.x, -fwd.z)));
+    s.pitch_deg = pitch;
+    s.bank_deg = bank;
+    s.heading_deg = math::wrap_360(heading);
     s.throttle = a.throttle;
-    if airspeed > MIN_AERO_AIRSPEED {
-        let (vx, vy, vz) = (v_air_body.x, v_air_body.y, v_air_body.z);
-        s.angle_of_attack_deg = math::deg(math::atan2_poly(-vy, -vz));
-        s.sideslip_deg = math::deg(math::atan2_poly(vx, math::sqrt(vy * vy + vz * vz)));
-    } else {
-        s.angle_of_attack_deg = 0.0;
-        s.sideslip_deg = 0.0;
-    }
+    s.angle_of_attack_deg = if aero { aoa } else { 0.0 };
+    s.sideslip_deg = if aero { sideslip } else { 0.0 };
     for ((r, p), e) in s
         .engine_rpm
         .iter_mut()
@@ -547,7 +604,210 @@ fn update_signals(
         .zip(state.engines.iter())
     {
         *r = e.rpm / max_rpm;
-        *p = e.propeller_angle_deg;
+        *p = safe_num(e.propeller_angle_deg);
     }
-    s.sanitize();
+    debug_assert!(
+        {
+            let mut full = s.clone();
+            full.sanitize();
+            full == *s
+        },
+        "a signal needed SafeNum: {s:?}"
+    );
+}
+
+/// Panels the tick evaluates side by side: two rows of four `f32` vector lanes.
+pub(crate) const LANES: usize = 8;
+
+/// What the tick's panel lanes need of the body this tick.
+struct TickFrame {
+    /// Body to world (the force rotation, bit for bit the same as `rotation * force`).
+    rotation: Quat,
+    /// The same rotation as a matrix, for the points.
+    matrix: Mat3,
+    /// World position of the body origin, m.
+    position: Vec3,
+    /// Tick length, s.
+    dt: Real,
+}
+
+/// Up to [`LANES`] panels' geometry, component by component (a structure of arrays), built once by
+/// validation so that the tick runs the panels' shared arithmetic in vector registers: the flow's
+/// angle of attack, the forces and their rotation to the world, and the world points. Only the lift
+/// models, which branch, run one panel at a time.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub(crate) struct PanelLanes {
+    normal: [[Real; LANES]; 3],
+    forward: [[Real; LANES]; 3],
+    span: [[Real; LANES]; 3],
+    position: [[Real; LANES]; 3],
+    area: [Real; LANES],
+    chord: [Real; LANES],
+}
+
+/// Each lane's airflow ([`aero::PanelAirflow`], component by component).
+#[derive(Clone, Copy, Default)]
+struct LaneFlow {
+    /// Unit direction.
+    v: [[Real; LANES]; 3],
+    /// Dynamic pressure, Pa.
+    q: [Real; LANES],
+    /// |v|, m/s.
+    speed: [Real; LANES],
+    /// The panel makes a force.
+    on: [bool; LANES],
+}
+
+impl LaneFlow {
+    fn set(&mut self, k: usize, f: &aero::PanelAirflow) {
+        for d in 0..3 {
+            self.v[d][k] = f.direction[d];
+        }
+        self.q[k] = f.dynamic_pressure;
+        self.speed[k] = f.speed;
+        self.on[k] = f.active;
+    }
+}
+
+/// What [`PanelLanes::evaluate`] gives back, lane by lane.
+#[derive(Default)]
+struct LaneOutput {
+    alpha: [Real; LANES],
+    cl: [Real; LANES],
+    cd: [Real; LANES],
+    cm: [Real; LANES],
+    /// Force, world frame, N.
+    force: [[Real; LANES]; 3],
+    /// Force times dt, N·s.
+    impulse: [[Real; LANES]; 3],
+    /// Couple, body frame, N·m.
+    torque: [[Real; LANES]; 3],
+    /// Panel centre, world frame, m.
+    point: [[Real; LANES]; 3],
+}
+
+/// `v` rotated by the unit quaternion `q`: nalgebra's `q * v`, written out so that it runs in vector
+/// lanes, operation for operation (the same bits).
+#[inline(always)]
+fn rotate(q: &Quat, v: &Vec3) -> [Real; 3] {
+    let (w, i, j, k) = (q.w, q.i, q.j, q.k);
+    let t = [
+        (j * v[2] - k * v[1]) * 2.0,
+        (k * v[0] - i * v[2]) * 2.0,
+        (i * v[1] - j * v[0]) * 2.0,
+    ];
+    let c = [
+        j * t[2] - k * t[1],
+        k * t[0] - i * t[2],
+        i * t[1] - j * t[0],
+    ];
+    [
+        t[0] * w + c[0] + v[0],
+        t[1] * w + c[1] + v[1],
+        t[2] * w + c[2] + v[2],
+    ]
+}
+
+impl PanelLanes {
+    /// The lanes of `panels`, [`LANES`] at a time; unused lanes of the last batch are zeros.
+    pub(crate) fn build(panels: &[Panel]) -> Vec<Self> {
+        panels
+            .chunks(LANES)
+            .map(|batch| {
+                let mut l = Self::default();
+                for (k, p) in batch.iter().enumerate() {
+                    for d in 0..3 {
+                        l.normal[d][k] = p.frame.normal[d];
+                        l.forward[d][k] = p.frame.forward[d];
+                        l.span[d][k] = p.frame.span[d];
+                        l.position[d][k] = p.position[d];
+                    }
+                    l.area[k] = p.aero.area;
+                    l.chord[k] = p.aero.chord;
+                }
+                l
+            })
+            .collect()
+    }
+
+    /// The forces of `batch` (the panels these lanes were built from) in `flow` at deflections
+    /// `deltas`: the same numbers as [`aero::surface_force`] panel by panel, bit for bit.
+    #[inline]
+    fn evaluate(
+        &self,
+        batch: &[Panel],
+        flow: &LaneFlow,
+        deltas: &[Real; LANES],
+        frame: &TickFrame,
+    ) -> LaneOutput {
+        let lane = |a: &[[Real; LANES]; 3], k: usize| Vec3::new(a[0][k], a[1][k], a[2][k]);
+        // The angle of attack of every lane.
+        let mut vn = [0.0; LANES];
+        let mut vf = [0.0; LANES];
+        let mut alpha = [aero::Angle::default(); LANES];
+        let mut from_parts = [false; LANES];
+        for k in 0..LANES {
+            (vn[k], vf[k], alpha[k], from_parts[k]) = aero::flow_angle_parts(
+                &lane(&flow.v, k),
+                &lane(&self.normal, k),
+                &lane(&self.forward, k),
+            );
+        }
+        // The lift models, one panel at a time.
+        let mut o = LaneOutput::default();
+        for (k, p) in batch.iter().enumerate() {
+            if flow.on[k] {
+                let a = if from_parts[k] {
+                    alpha[k]
+                } else {
+                    alpha[k].exact()
+                };
+                let c = aero::coefficients_with(&p.aero, &p.constants, a, deltas[k]);
+                (o.alpha[k], o.cl[k], o.cd[k], o.cm[k]) = (alpha[k].rad, c.cl, c.cd, c.cm);
+            }
+        }
+        // Forces, their rotation to the world, and the world points.
+        let m = &frame.matrix;
+        let (m0, m1, m2) = (m.row(0), m.row(1), m.row(2));
+        let (pos, q, dt) = (frame.position, &frame.rotation, frame.dt);
+        for k in 0..LANES {
+            let c = Coefficients {
+                cl: o.cl[k],
+                cd: o.cd[k],
+                cm: o.cm[k],
+            };
+            let qs = flow.q[k] * self.area[k];
+            let (f, t) = aero::panel_force(
+                &lane(&flow.v, k),
+                &lane(&self.normal, k),
+                &lane(&self.span, k),
+                (vn[k], vf[k]),
+                &c,
+                qs,
+                self.chord[k],
+            );
+            let fw = rotate(q, &f);
+            let on = flow.on[k];
+            let fw = [
+                if on { fw[0] } else { 0.0 },
+                if on { fw[1] } else { 0.0 },
+                if on { fw[2] } else { 0.0 },
+            ];
+            (o.force[0][k], o.force[1][k], o.force[2][k]) = (fw[0], fw[1], fw[2]);
+            (o.impulse[0][k], o.impulse[1][k], o.impulse[2][k]) =
+                (fw[0] * dt, fw[1] * dt, fw[2] * dt);
+            o.torque[0][k] = if on { t[0] } else { 0.0 };
+            o.torque[1][k] = if on { t[1] } else { 0.0 };
+            o.torque[2][k] = if on { t[2] } else { 0.0 };
+            let (x, y, z) = (
+                self.position[0][k],
+                self.position[1][k],
+                self.position[2][k],
+            );
+            o.point[0][k] = pos.x + (m0[0] * x + m0[1] * y + m0[2] * z);
+            o.point[1][k] = pos.y + (m1[0] * x + m1[1] * y + m1[2] * z);
+            o.point[2][k] = pos.z + (m2[0] * x + m2[1] * y + m2[2] * z);
+        }
+        o
+    }
 }

@@ -191,6 +191,8 @@ impl WindState {
 }
 
 /// The gust vector, m/s, for a steady wind of `steady_speed` m/s at gust clock `t` s.
+///
+/// The same numbers as three [`gust_axis`] calls, with the nine sines evaluated side by side.
 pub fn gust(params: &WindParams, steady_speed: Real, t: Real, seed: Real) -> Vec3 {
     let amp = params.gust_intensity * steady_speed;
     let amp = if amp < MAX_WIND_SPEED {
@@ -201,9 +203,18 @@ pub fn gust(params: &WindParams, steady_speed: Real, t: Real, seed: Real) -> Vec
     if amp == 0.0 {
         return Vec3::zeros();
     }
+    let seeds = [GUST_SEED_X + seed, GUST_SEED_Y + seed, GUST_SEED_Z + seed];
+    // Nine phases, padded to twelve: three rows of four.
+    let mut phases = [0.0; 12];
+    for (p, s) in phases.chunks_exact_mut(3).zip(seeds) {
+        p.copy_from_slice(&[0.7 * t + s, 1.7 * t + 2.3 * s, 3.1 * t + 5.1 * s]);
+    }
+    let mut sines = [0.0; 12];
+    math::sin_batch(&phases, &mut sines);
+    let axis = |k: usize| (sines[k] + 0.6 * sines[k + 1] + 0.3 * sines[k + 2]) / 1.9;
     Vec3::new(
-        amp * gust_axis(t, GUST_SEED_X + seed),
-        amp * params.gust_vertical_scale * gust_axis(t, GUST_SEED_Y + seed),
-        amp * gust_axis(t, GUST_SEED_Z + seed),
+        amp * axis(0),
+        amp * params.gust_vertical_scale * axis(3),
+        amp * axis(6),
     )
 }

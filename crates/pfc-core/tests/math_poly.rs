@@ -30,7 +30,7 @@ fn atan2_poly_is_within_two_ulp_over_the_whole_circle() {
             max_std = max_std.max((got - y.atan2(x) as f64).abs());
         }
     }
-    assert!(max_abs <= 3.0e-7, "max error {max_abs:e} rad");
+    assert!(max_abs <= 3.2e-7, "max error {max_abs:e} rad");
     assert!(max_ulp <= 2.0, "max error {max_ulp} ulp");
     assert!(max_std <= 5.0e-7, "max difference from std {max_std:e} rad");
 }

@@ -94,7 +94,7 @@ impl DebugLine {
 /// Append the debug lines of `flight` flying `body` to `out` (see the [module](self) table).
 pub fn flight_lines(flight: &FlightBody, body: &RigidBody, out: &mut Vec<DebugLine>) {
     let o = flight.output();
-    for s in &o.surfaces {
+    for (i, s) in o.surfaces.iter().enumerate() {
         if s.force.norm() > MIN_FORCE_N {
             out.push(DebugLine::new(
                 s.point,
@@ -102,12 +102,9 @@ pub fn flight_lines(flight: &FlightBody, body: &RigidBody, out: &mut Vec<DebugLi
                 GREEN,
             ));
         }
+        let corners = o.panel_corners(flight.aircraft(), i);
         for k in 0..4 {
-            out.push(DebugLine::new(
-                s.corners[k],
-                s.corners[(k + 1) % 4],
-                MAGENTA,
-            ));
+            out.push(DebugLine::new(corners[k], corners[(k + 1) % 4], MAGENTA));
         }
     }
     let state = convert::body_state(body);
