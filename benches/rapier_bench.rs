@@ -65,7 +65,7 @@ fn bare_world(n: usize) -> (World, Vec<RigidBodyHandle>, usize) {
             .linvel(Vector::new(0.0, 0.0, -CRUISE_MS))
             .additional_mass_properties(mass)
             .can_sleep(false)
-            .ccd_enabled(true)
+            .ccd_enabled(false)
             .build();
         let h = w.bodies.insert(body);
         for c in &def.colliders {

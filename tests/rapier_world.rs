@@ -138,3 +138,96 @@ fn ids_gust_seeds_and_removal() {
     assert_eq!(w.bodies.len(), 1);
     w.step();
 }
+
+/// Straight down at 590 m/s from 6 m: nearly 5 m a step, more than the 4 m ground slab.
+fn diving(ccd: bool) -> (World, AircraftId) {
+    let mut w = World::new(WorldConfig {
+        ccd,
+        ..Default::default()
+    });
+    let id = w.spawn(
+        presets::trainer(),
+        &Spawn::new(AircraftPose::from_attitude(
+            Vec3::new(0.0, 6.0, 0.0),
+            0.0,
+            -90.0,
+            0.0,
+        ))
+        .forward_speed(590.0),
+    );
+    (w, id)
+}
+
+#[test]
+fn ccd_stops_a_dive_at_the_ground() {
+    let (mut w, id) = diving(true);
+    let mut lowest = Real::MAX;
+    for _ in 0..240 {
+        w.step();
+        lowest = lowest.min(w.body_state(id).unwrap().position.y);
+    }
+    assert!(lowest > -0.5, "went through the ground: y = {lowest}");
+    let (mut off, id) = diving(false);
+    let mut lowest = Real::MAX;
+    for _ in 0..240 {
+        off.step();
+        lowest = lowest.min(off.body_state(id).unwrap().position.y);
+    }
+    println!("without CCD: lowest y = {lowest}");
+}
+
+/// A far-away kinematic body makes the scene a moving one: rapier's CCD then runs every step, in
+/// bullet mode. Far from it, the aircraft must not notice: running CCD only where an aircraft can
+/// reach the scene, and sweeping fixed colliders only, change no bit.
+#[test]
+fn ccd_only_near_the_scene_changes_no_bit() {
+    let trainer = std::sync::Arc::new(presets::trainer());
+    let g = gear_height(&trainer);
+    let run = |moving_scene: bool| {
+        let mut w = World::default();
+        // Taking off, landing hard and diving into the ground, while another flies on high.
+        w.spawn(
+            trainer.clone(),
+            &Spawn::on_runway(g).controls(ControlInputs {
+                throttle: 1.0,
+                pitch: 0.25,
+                ..Default::default()
+            }),
+        );
+        w.spawn(
+            trainer.clone(),
+            &Spawn::new(AircraftPose::at(Vec3::new(300.0, 12.0, 0.0)))
+                .velocity(Vec3::new(0.0, -6.0, -40.0)),
+        );
+        w.spawn(
+            trainer.clone(),
+            &Spawn::new(AircraftPose::from_attitude(
+                Vec3::new(-300.0, 80.0, 0.0),
+                0.0,
+                -60.0,
+                0.0,
+            ))
+            .forward_speed(400.0),
+        );
+        w.spawn_trimmed(trainer.clone(), Vec3::new(0.0, 900.0, 600.0), 45.0, 50.0)
+            .unwrap();
+        if moving_scene {
+            use pfc::rapier::rapier3d::prelude::RigidBodyBuilder;
+            let h = w.bodies.insert(
+                RigidBodyBuilder::kinematic_position_based()
+                    .translation(Vector::new(15_000.0, 50.0, 15_000.0)),
+            );
+            let c = ColliderBuilder::cuboid(5.0, 5.0, 5.0).build();
+            w.colliders.insert_with_parent(c, h, &mut w.bodies);
+        }
+        let mut digests = Vec::new();
+        for _ in 0..1500 {
+            w.step();
+            digests.push(w.digest());
+        }
+        digests
+    };
+    let (a, b) = (run(false), run(true));
+    let first = a.iter().zip(&b).position(|(x, y)| x != y);
+    assert_eq!(first, None, "first differing step");
+}

@@ -59,8 +59,9 @@ pub fn seed_arg(seed: i128) -> Result<u64> {
 /// without continuous collision detection on the aircraft.
 ///
 /// CCD keeps an aircraft diving into the ground faster than the 4 m ground slab per step (480 m/s
-/// at 1/120 s) from tunnelling through it. It costs up to half of a big Fleet's step, so
-/// `ccd=False` is offered for training runs that never come near that.
+/// at 1/120 s) from tunnelling through it. The world runs it only in the steps where an aircraft
+/// can reach the ground within the step (same results as every step), so in flight it costs
+/// nothing; `ccd=False` turns it off, which only saves time near the ground.
 pub fn new_world(dt: Real, seed: u64, ccd: bool) -> World {
     World::new(WorldConfig {
         dt,

@@ -3,6 +3,10 @@
 //! `cargo run --release -p pfc-rapier --example profile_step -- flight|bare N STEPS`.
 //! Under `valgrind --tool=callgrind --collect-atstart=no --toggle-collect='*run_steps*'` the
 //! instruction counts compare the two without timing noise.
+//!
+//! Environment knobs for experiments: `PFC_CCD=0` (`WorldConfig::ccd` off), `PFC_ITERS`,
+//! `PFC_STAB` and `PFC_CCD_SUBSTEPS` (rapier's `num_solver_iterations`,
+//! `num_internal_stabilization_iterations` and `max_ccd_substeps`).
 use std::sync::Arc;
 
 use pfc_core::math::Vec3;
@@ -39,7 +43,21 @@ fn main() {
     let mode = args.next().unwrap_or_else(|| "flight".into());
     let n: usize = args.next().and_then(|a| a.parse().ok()).unwrap_or(64);
     let steps: usize = args.next().and_then(|a| a.parse().ok()).unwrap_or(2000);
-    let mut w = World::default();
+    let env = |k: &str| std::env::var(k).ok().and_then(|v| v.parse::<usize>().ok());
+    let mut w = World::new(pfc_rapier::WorldConfig {
+        ccd: env("PFC_CCD").is_none_or(|v| v != 0),
+        ..Default::default()
+    });
+    if let Some(v) = env("PFC_ITERS") {
+        w.integration_parameters.num_solver_iterations = v;
+    }
+    if let Some(v) = env("PFC_STAB") {
+        w.integration_parameters
+            .num_internal_stabilization_iterations = v;
+    }
+    if let Some(v) = env("PFC_CCD_SUBSTEPS") {
+        w.integration_parameters.max_ccd_substeps = v;
+    }
     let trainer = Arc::new(presets::trainer());
     let impulses = trainer.panels().len() + 1 + trainer.engine_count();
     let mut bare = Vec::new();
@@ -63,7 +81,7 @@ fn main() {
                     .linvel(Vector::new(0.0, 0.0, -50.0))
                     .additional_mass_properties(mass)
                     .can_sleep(false)
-                    .ccd_enabled(true),
+                    .ccd_enabled(false),
             );
             for c in &d.colliders {
                 let s = match c.kind {

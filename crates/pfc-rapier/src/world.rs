@@ -110,8 +110,15 @@ pub struct WorldConfig {
     pub ground: Ground,
     /// Authority or replica.
     pub role: Role,
-    /// Continuous collision detection on the aircraft bodies (keeps a fast aircraft from tunnelling
-    /// through the ground).
+    /// Continuous collision detection on the aircraft bodies: keeps a fast aircraft from tunnelling
+    /// through the ground or another scene collider.
+    ///
+    /// rapier's CCD pass only runs in the steps where some aircraft can reach a scene collider
+    /// within the step (a box around each aircraft, grown by what it can move in a step, against
+    /// the scene colliders' boxes), which gives the same result as running it every step: an
+    /// aircraft in flight far from the scene costs nothing. The aircraft sweep the fixed scene
+    /// colliders and, when the scene has dynamic or kinematic bodies, those too (rapier's "bullet"
+    /// CCD; the pass then runs every step). `false` turns CCD off altogether.
     pub ccd: bool,
 }
 
@@ -290,6 +297,8 @@ pub(crate) struct Slot {
     pub(crate) colliders: Vec<ColliderHandle>,
     pub(crate) agl: Real,
     pub(crate) replica: Option<Replica>,
+    /// Radius of a sphere about the centre of mass that holds every collider, m.
+    pub(crate) radius: Real,
 }
 
 /// A rapier world with a ground, any number of aircraft, a weather source and a fixed step.
@@ -325,8 +334,8 @@ pub struct World {
     pub(crate) steps: u64,
     pub(crate) accumulator: Real,
     ground: Option<ColliderHandle>,
-    agl_buffer: Vec<Real>,
     scene_buffer: Vec<ColliderHandle>,
+    scene_aabbs: Vec<Aabb>,
     /// `colliders.len()` after the last rapier step: while it differs, the broad phase does not yet
     /// know every collider and the AGL rays test the colliders one by one.
     pub(crate) synced_colliders: usize,
@@ -368,8 +377,8 @@ impl World {
             steps: 0,
             accumulator: 0.0,
             ground: None,
-            agl_buffer: Vec::new(),
             scene_buffer: Vec::new(),
+            scene_aabbs: Vec::new(),
             synced_colliders: usize::MAX,
         };
         if world.config.ground == Ground::Runway {
@@ -454,7 +463,8 @@ impl World {
             .angvel(convert::to_rapier_vec(spawn.angular_velocity))
             .additional_mass_properties(mass)
             .can_sleep(false)
-            .ccd_enabled(self.config.ccd)
+            // Bullet CCD is switched on by `step` when the scene has moving bodies.
+            .ccd_enabled(false)
             .build();
         let handle = self.bodies.insert(body);
         let groups = InteractionGroups::new(
@@ -505,6 +515,7 @@ impl World {
             colliders,
             agl: spawn.pose.position.y,
             replica,
+            radius: collider_radius(&aircraft),
         }));
         AircraftId(index)
     }
@@ -698,7 +709,7 @@ impl World {
     pub fn step(&mut self) {
         let h = self.integration_parameters.dt;
         for _ in 0..self.config.substeps {
-            match self.config.role {
+            let ccd = match self.config.role {
                 Role::Authority => self.apply_flight_models(h),
                 Role::Replica => {
                     for s in self.slots.iter_mut().flatten() {
@@ -706,11 +717,18 @@ impl World {
                             r.advance(h);
                         }
                     }
+                    true
                 }
+            };
+            // rapier's CCD only clamps a body that would hit something within the step; when no
+            // aircraft can reach a scene collider, skipping the pass gives the same result.
+            let mut params = self.integration_parameters;
+            if !ccd {
+                params.max_ccd_substeps = 0;
             }
             self.pipeline.step(
                 Vector::new(0.0, -self.config.gravity, 0.0),
-                &self.integration_parameters,
+                &params,
                 &mut self.islands,
                 &mut self.broad_phase,
                 &mut self.narrow_phase,
@@ -729,37 +747,87 @@ impl World {
         self.steps += 1;
     }
 
-    fn apply_flight_models(&mut self, h: Real) {
-        self.agl_buffer.clear();
+    /// Run every aircraft's flight model for a substep of `h` seconds. Returns whether rapier's CCD
+    /// must run in the rapier step that follows (see [`WorldConfig::ccd`]).
+    fn apply_flight_models(&mut self, h: Real) -> bool {
         let mut scene = std::mem::take(&mut self.scene_buffer);
-        scene_colliders(&self.bodies, &self.colliders, &mut scene);
+        let moving_scene = scene_colliders(&self.bodies, &self.colliders, &mut scene);
         let use_bvh = self.use_bvh(scene.len());
-        for s in self.slots.iter().flatten() {
+        // Bullet CCD (sweeps against dynamic and kinematic bodies) only matters when the scene has
+        // some; against fixed colliders rapier sweeps every fast body anyway.
+        let bullets = self.config.ccd && moving_scene;
+        let mut aabbs = std::mem::take(&mut self.scene_aabbs);
+        aabbs.clear();
+        let proximity = if !self.config.ccd {
+            Proximity::Off
+        } else if moving_scene {
+            Proximity::Always
+        } else if !use_bvh && scene.len() <= AGL_BRUTE_FORCE_MAX_COLLIDERS {
+            aabbs.extend(
+                scene
+                    .iter()
+                    .filter_map(|h| self.colliders.get(*h))
+                    .map(|c| {
+                        c.compute_aabb().loosened(
+                            self.integration_parameters.prediction_distance() + CCD_MARGIN_M,
+                        )
+                    }),
+            );
+            Proximity::List
+        } else if use_bvh {
+            Proximity::BroadPhase
+        } else {
+            Proximity::Always
+        };
+        let mut ccd = proximity == Proximity::Always;
+        let g = self.config.gravity.abs();
+        for s in self.slots.iter_mut().flatten() {
             let handle = s.flight.handle();
-            let agl = match self.bodies.get(handle) {
-                Some(b) => cast_agl(
-                    &self.broad_phase,
-                    &self.narrow_phase,
-                    &self.bodies,
-                    &self.colliders,
-                    &scene,
-                    use_bvh,
-                    Some(handle),
-                    convert::to_core_vec(b.translation()),
-                ),
-                None => MAX_AGL_M,
+            let Some(b) = self.bodies.get(handle) else {
+                s.agl = MAX_AGL_M;
+                continue;
             };
-            self.agl_buffer.push(agl);
-        }
-        self.scene_buffer = scene;
-        for (s, agl) in self.slots.iter_mut().flatten().zip(self.agl_buffer.iter()) {
-            s.agl = *agl;
+            let agl = cast_agl(
+                &self.broad_phase,
+                &self.narrow_phase,
+                &self.bodies,
+                &self.colliders,
+                &scene,
+                use_bvh,
+                Some(handle),
+                convert::to_core_vec(b.translation()),
+            );
+            s.agl = agl;
             let mut env = Environment {
                 weather: &mut *self.weather,
-                agl: *agl,
+                agl,
             };
             s.flight.apply(&mut self.bodies, &mut env, h);
+            let b = &mut self.bodies[handle];
+            if b.is_ccd_enabled() != bullets {
+                b.enable_ccd(bullets);
+            }
+            if !ccd && proximity != Proximity::Off {
+                let reach = reach_aabb(b, s.radius, g, h);
+                ccd = match proximity {
+                    Proximity::List => aabbs.iter().any(|a| a.intersects(&reach)),
+                    _ => self
+                        .broad_phase
+                        .as_query_pipeline(
+                            self.narrow_phase.query_dispatcher(),
+                            &self.bodies,
+                            &self.colliders,
+                            agl_filter(None),
+                        )
+                        .intersect_aabb_conservative(reach)
+                        .next()
+                        .is_some(),
+                };
+            }
         }
+        self.scene_buffer = scene;
+        self.scene_aabbs = aabbs;
+        ccd
     }
 
     /// Encode an aircraft's signals for the replicas ([`Signals::encode`]); `out` is cleared first.
@@ -876,16 +944,72 @@ fn agl_filter(exclude: Option<RigidBodyHandle>) -> QueryFilter<'static> {
     }
 }
 
-/// Fill `out` with the enabled scene colliders: those an AGL ray may hit.
-fn scene_colliders(bodies: &RigidBodySet, colliders: &ColliderSet, out: &mut Vec<ColliderHandle>) {
+/// Fill `out` with the enabled scene colliders: those an AGL ray may hit. Returns whether any of
+/// them is attached to a dynamic or kinematic body.
+fn scene_colliders(
+    bodies: &RigidBodySet,
+    colliders: &ColliderSet,
+    out: &mut Vec<ColliderHandle>,
+) -> bool {
     out.clear();
     let filter = agl_filter(None);
+    let mut moving = false;
     out.extend(
         colliders
             .iter_enabled()
             .filter(|(h, c)| filter.test(bodies, *h, c))
-            .map(|(h, _)| h),
+            .map(|(h, c)| {
+                moving |= c
+                    .parent()
+                    .and_then(|p| bodies.get(p))
+                    .is_some_and(|b| !b.is_fixed());
+                h
+            }),
     );
+    moving
+}
+
+/// How [`World::step`] decides whether rapier's CCD runs.
+#[derive(Clone, Copy, PartialEq, Eq)]
+enum Proximity {
+    /// [`WorldConfig::ccd`] is off.
+    Off,
+    /// Every step (a moving scene, or a big scene the broad phase does not know yet).
+    Always,
+    /// When an aircraft's reach meets one of a few scene colliders' boxes.
+    List,
+    /// When an aircraft's reach meets a scene collider in the broad phase.
+    BroadPhase,
+}
+
+/// Extra room around an aircraft's reach and the scene's boxes in the CCD proximity test, m.
+const CCD_MARGIN_M: Real = 1.0;
+
+/// A box holding every point of a body's colliders during the next rapier step of `h` seconds,
+/// with room to spare: the sphere of `radius` about the centre of mass, moved by the velocity (and
+/// gravity `g`) and swept by the rotation, twice over.
+fn reach_aabb(body: &RigidBody, radius: Real, g: Real, h: Real) -> Aabb {
+    let motion = (body.linvel().length() + g * h) * h + body.angvel().length() * radius * h;
+    let r = radius + 2.0 * motion + CCD_MARGIN_M;
+    let c = body.center_of_mass();
+    Aabb::new(c - Vector::splat(r), c + Vector::splat(r))
+}
+
+/// The radius of a sphere about the centre of mass that holds every collider of `aircraft`, m.
+fn collider_radius(aircraft: &Aircraft) -> Real {
+    let def = aircraft.def();
+    let com = convert::array_to_rapier(def.center_of_mass);
+    def.colliders
+        .iter()
+        .map(|c| {
+            let extent = match c.kind {
+                ColliderKind::Ball => c.radius,
+                ColliderKind::Cuboid => convert::array_to_rapier(c.half_extents).length(),
+                ColliderKind::Capsule => c.half_height + c.radius,
+            };
+            (convert::array_to_rapier(c.position) - com).length() + extent
+        })
+        .fold(0.0, Real::max)
 }
 
 /// The AGL ray: straight down from `from`, up to [`MAX_AGL_M`], into the scene colliders only.
