@@ -180,7 +180,7 @@ impl Angle {
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub(crate) struct AeroConstants {
     /// Spec: 1/(π·AR·e), or 0 when AR or e is 0 (no induced drag).
-    induced: Real,
+    pub(crate) induced: Real,
     /// Khan & Nahon: the finite-wing slope a.
     slope: Real,
     /// Khan & Nahon: the flap effectiveness τ.
@@ -241,20 +241,10 @@ pub(crate) fn coefficients_with(
 /// δ·E (|δ·E| ≤ 45°, where [`math::sin_cos_reduced`] needs no argument reduction) by angle addition.
 #[inline]
 fn spec_coefficients(p: &AeroParams, k: &AeroConstants, alpha: Angle, delta: Real) -> Coefficients {
-    let flap = delta * p.flap_fraction;
-    let a_eff = if flap == 0.0 {
-        alpha
-    } else {
-        let (sin, cos) = math::sin_cos_reduced(flap);
-        alpha.plus(Angle {
-            rad: flap,
-            sin,
-            cos,
-        })
-    };
+    let a_eff = spec_effective_angle(alpha, delta * p.flap_fraction);
     let a = a_eff.rad;
     let cl = if a >= p.stall_low && a <= p.stall_high {
-        p.lift_slope * (a - p.zero_lift_aoa)
+        spec_linear_lift(p.lift_slope, p.zero_lift_aoa, a)
     } else {
         let stall = if a > p.stall_high {
             p.stall_high
@@ -272,12 +262,37 @@ fn spec_coefficients(p: &AeroParams, k: &AeroConstants, alpha: Angle, delta: Rea
             b * cl_stall + (1.0 - b) * flat
         }
     };
-    let s = a_eff.sin;
     Coefficients {
         cl,
-        cd: p.skin_friction + cl * cl * k.induced + p.post_stall_drag * s * s,
+        cd: spec_drag(p.skin_friction, k.induced, p.post_stall_drag, cl, a_eff.sin),
         cm: 0.0,
     }
+}
+
+/// The spec model's α_eff = α + `flap` (δ·E, |δ·E| ≤ 45°) with its sine and cosine.
+///
+/// This and the two below are the spec model's attached-flow arithmetic, shared by
+/// [`coefficients`] and the tick's vector lanes: the same bits either way.
+#[inline(always)]
+pub(crate) fn spec_effective_angle(alpha: Angle, flap: Real) -> Angle {
+    let (sin, cos) = math::sin_cos_reduced(flap);
+    alpha.plus(Angle {
+        rad: flap,
+        sin,
+        cos,
+    })
+}
+
+/// The spec model's attached lift, Cl = a·(α_eff − α0).
+#[inline(always)]
+pub(crate) fn spec_linear_lift(lift_slope: Real, zero_lift_aoa: Real, a_eff: Real) -> Real {
+    lift_slope * (a_eff - zero_lift_aoa)
+}
+
+/// The spec model's drag, Cd = Cf + Cl²/(π·AR·e) + k·sin²α_eff (`induced` = 1/(π·AR·e)).
+#[inline(always)]
+pub(crate) fn spec_drag(skin: Real, induced: Real, post_stall: Real, cl: Real, sin: Real) -> Real {
+    skin + cl * cl * induced + post_stall * sin * sin
 }
 
 /// Khan & Nahon's finite-wing lift slope: a = a2D·AR / (AR + 2·(AR + 4)/(AR + 2)).

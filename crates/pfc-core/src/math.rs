@@ -309,7 +309,7 @@ pub fn sin_cos_reduced(x: Real) -> (Real, Real) {
 /// assert!((s - 2.5f32.sin()).abs() < 2e-7 && (c - 2.5f32.cos()).abs() < 2e-7);
 /// assert!(sin_cos_poly(f32::NAN).0.is_nan());
 /// ```
-#[inline]
+#[inline(always)]
 pub fn sin_cos_poly(x: Real) -> (Real, Real) {
     // NaN and ±∞ fail the test too.
     let within = abs(x) <= POLY_TRIG_MAX_ARG;

@@ -362,6 +362,35 @@ pub fn step(
     let flap_rad = math::rad(state.flap_angle_deg);
     let applied = state.applied;
 
+    // 7. Engines.
+    let cmd = EngineCommand {
+        throttle: applied.throttle,
+        hull_health: inputs.hull_health,
+        destroyed: inputs.destroyed,
+        failed: inputs.failed_engines,
+    };
+    let tick = engine::step_engines(
+        &def.engine,
+        &mut state.engines,
+        &cmd,
+        dt,
+        &mut out.engine_thrust,
+    );
+    out.thrust = tick.thrust;
+    let nose = -rot.matrix().column(2);
+    let engine_slots = out.impulses[aircraft.panels().len() + 1..].iter_mut();
+    for ((mount, t), slot) in aircraft
+        .engine_mounts()
+        .iter()
+        .zip(out.engine_thrust.iter())
+        .zip(engine_slots)
+    {
+        *slot = Impulse {
+            impulse: nose * (*t * dt),
+            point: pos + rot * mount,
+        };
+    }
+
     // 3. Environment.
     let raw_agl = if env.agl.is_finite() { env.agl } else { pos.y };
     let agl = match state.agl_smoothed {
@@ -415,10 +444,11 @@ pub fn step(
     let mut torque_body = Vec3::zeros();
     let mut total = Vec3::zeros();
     let panels = aircraft.panels();
-    let slots = out.impulses.iter_mut().zip(out.surfaces.iter_mut());
-    let mut slots = slots.take(panels.len());
-    for (batch, lanes) in panels.chunks(LANES).zip(aircraft.panel_lanes()) {
-        let mut flow = shared_lanes;
+    let n_panels = panels.len();
+    let (impulses, surfaces) = (&mut out.impulses[..n_panels], &mut out.surfaces[..n_panels]);
+    let batches = panels.chunks(LANES).zip(aircraft.panel_lanes());
+    let slots = impulses.chunks_mut(LANES).zip(surfaces.chunks_mut(LANES));
+    for ((batch, lanes), (impulses, surfaces)) in batches.zip(slots) {
         let mut deltas = [0.0; LANES];
         for (k, p) in batch.iter().enumerate() {
             deltas[k] = controls::deflection(
@@ -428,22 +458,30 @@ pub fn step(
                 flap_rad,
                 p.mirrored,
             );
-            if per_surface && aero_on {
-                let f = guards::guard_airspeed(v_air_body + w_body.cross(&p.arm)).0;
-                flow.set(k, &aero::PanelAirflow::new(f, rho));
-            }
         }
-        let o = lanes.evaluate(batch, &flow, &deltas, &frame);
-        for (k, (impulse, debug)) in slots.by_ref().take(batch.len()).enumerate() {
+        let own;
+        let flow = if per_surface && aero_on {
+            let mut lanes = LaneFlow::default();
+            for (k, p) in batch.iter().enumerate() {
+                let f = guards::guard_airspeed(v_air_body + w_body.cross(&p.arm)).0;
+                lanes.set(k, &aero::PanelAirflow::new(f, rho));
+            }
+            own = lanes;
+            &own
+        } else {
+            &shared_lanes
+        };
+        let o = lanes.evaluate(batch, flow, &deltas, &frame);
+        for k in 0..batch.len().min(impulses.len()).min(surfaces.len()) {
             let force = Vec3::new(o.force[0][k], o.force[1][k], o.force[2][k]);
             let point = Vec3::new(o.point[0][k], o.point[1][k], o.point[2][k]);
             total += force;
             torque_body += Vec3::new(o.torque[0][k], o.torque[1][k], o.torque[2][k]);
-            *impulse = Impulse {
+            impulses[k] = Impulse {
                 impulse: Vec3::new(o.impulse[0][k], o.impulse[1][k], o.impulse[2][k]),
                 point,
             };
-            *debug = SurfaceDebug {
+            surfaces[k] = SurfaceDebug {
                 alpha_deg: math::deg(o.alpha[k]),
                 deflection_deg: math::deg(deltas[k]),
                 cl: o.cl[k],
@@ -455,7 +493,6 @@ pub fn step(
             };
         }
     }
-    let n_panels = panels.len();
     let drag = if aero_on {
         damping::fuselage_drag(v_air, def.fuselage_drag_area, rho)
     } else {
@@ -473,35 +510,6 @@ pub fn step(
         Vec3::zeros()
     };
     out.aero_force = total;
-
-    // 7. Engines.
-    let cmd = EngineCommand {
-        throttle: applied.throttle,
-        hull_health: inputs.hull_health,
-        destroyed: inputs.destroyed,
-        failed: inputs.failed_engines,
-    };
-    let tick = engine::step_engines(
-        &def.engine,
-        &mut state.engines,
-        &cmd,
-        dt,
-        &mut out.engine_thrust,
-    );
-    out.thrust = tick.thrust;
-    let nose = -rot.matrix().column(2);
-    let engine_slots = out.impulses[n_panels + 1..].iter_mut();
-    for ((mount, t), slot) in aircraft
-        .engine_mounts()
-        .iter()
-        .zip(out.engine_thrust.iter())
-        .zip(engine_slots)
-    {
-        *slot = Impulse {
-            impulse: nose * (*t * dt),
-            point: pos + rot * mount,
-        };
-    }
 
     // 8. Angular damping.
     let k = damping::angular_damping_multiplier(def.angular_damping, airspeed, dt);
@@ -643,6 +651,17 @@ pub(crate) struct PanelLanes {
     position: [[Real; LANES]; 3],
     area: [Real; LANES],
     chord: [Real; LANES],
+    /// The lane's panel uses the spec model, whose attached flow the lanes evaluate themselves.
+    spec: [bool; LANES],
+    /// The spec model's constants: a, α0, αs−, αs+, Cf, 1/(π·AR·e), k and E.
+    lift_slope: [Real; LANES],
+    zero_lift_aoa: [Real; LANES],
+    stall_low: [Real; LANES],
+    stall_high: [Real; LANES],
+    skin_friction: [Real; LANES],
+    induced: [Real; LANES],
+    post_stall_drag: [Real; LANES],
+    flap_fraction: [Real; LANES],
 }
 
 /// Each lane's airflow ([`aero::PanelAirflow`], component by component).
@@ -722,8 +741,18 @@ impl PanelLanes {
                         l.span[d][k] = p.frame.span[d];
                         l.position[d][k] = p.position[d];
                     }
-                    l.area[k] = p.aero.area;
-                    l.chord[k] = p.aero.chord;
+                    let a = &p.aero;
+                    l.area[k] = a.area;
+                    l.chord[k] = a.chord;
+                    l.spec[k] = a.model == aero::LiftModel::Spec;
+                    l.lift_slope[k] = a.lift_slope;
+                    l.zero_lift_aoa[k] = a.zero_lift_aoa;
+                    l.stall_low[k] = a.stall_low;
+                    l.stall_high[k] = a.stall_high;
+                    l.skin_friction[k] = a.skin_friction;
+                    l.induced[k] = p.constants.induced;
+                    l.post_stall_drag[k] = a.post_stall_drag;
+                    l.flap_fraction[k] = a.flap_fraction;
                 }
                 l
             })
@@ -753,10 +782,32 @@ impl PanelLanes {
                 &lane(&self.forward, k),
             );
         }
-        // The lift models, one panel at a time.
+        // The spec model in attached flow, in every lane (the lanes it does not hold for are redone
+        // below).
         let mut o = LaneOutput::default();
+        let mut done = [false; LANES];
+        for k in 0..LANES {
+            let delta = math::clamp(deltas[k], -aero::MAX_DEFLECTION, aero::MAX_DEFLECTION);
+            let a_eff = aero::spec_effective_angle(alpha[k], delta * self.flap_fraction[k]);
+            let a = a_eff.rad;
+            let cl = aero::spec_linear_lift(self.lift_slope[k], self.zero_lift_aoa[k], a);
+            let cd = aero::spec_drag(
+                self.skin_friction[k],
+                self.induced[k],
+                self.post_stall_drag[k],
+                cl,
+                a_eff.sin,
+            );
+            // `&`, not `&&`: no branch in a vector lane.
+            let attached = (a >= self.stall_low[k]) & (a <= self.stall_high[k]);
+            done[k] = flow.on[k] & self.spec[k] & from_parts[k] & attached;
+            o.alpha[k] = if done[k] { alpha[k].rad } else { 0.0 };
+            o.cl[k] = if done[k] { cl } else { 0.0 };
+            o.cd[k] = if done[k] { cd } else { 0.0 };
+        }
+        // Everything else (Khan & Nahon, the stall), one panel at a time.
         for (k, p) in batch.iter().enumerate() {
-            if flow.on[k] {
+            if flow.on[k] && !done[k] {
                 let a = if from_parts[k] {
                     alpha[k]
                 } else {

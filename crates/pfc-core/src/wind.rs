@@ -136,8 +136,12 @@ impl WindParams {
 #[inline]
 pub fn gust_axis(t: Real, seed: Real) -> Real {
     let sin = |x: Real| math::sin_cos_poly(x).0;
-    (sin(0.7 * t + seed) + 0.6 * sin(1.7 * t + 2.3 * seed) + 0.3 * sin(3.1 * t + 5.1 * seed)) / 1.9
+    (sin(0.7 * t + seed) + 0.6 * sin(1.7 * t + 2.3 * seed) + 0.3 * sin(3.1 * t + 5.1 * seed))
+        * GUST_NORM
 }
+
+/// 1/1.9, the gust signal's normalization (the sum of its three amplitudes).
+const GUST_NORM: Real = 1.0 / 1.9;
 
 /// The wind state of one aircraft.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -211,7 +215,7 @@ pub fn gust(params: &WindParams, steady_speed: Real, t: Real, seed: Real) -> Vec
     }
     let mut sines = [0.0; 12];
     math::sin_batch(&phases, &mut sines);
-    let axis = |k: usize| (sines[k] + 0.6 * sines[k + 1] + 0.3 * sines[k + 2]) / 1.9;
+    let axis = |k: usize| (sines[k] + 0.6 * sines[k + 1] + 0.3 * sines[k + 2]) * GUST_NORM;
     Vec3::new(
         amp * axis(0),
         amp * params.gust_vertical_scale * axis(3),
