@@ -3,7 +3,9 @@
 use pfc::prelude::*;
 use pfc::rapier::rapier3d::prelude::{ColliderBuilder, Vector};
 use pfc::rapier::world::{MAX_AGL_M, default_gust_seed, gear_height};
-use pfc::rapier::{AircraftId, AircraftPose, Error, Ground, Spawn, World, WorldConfig, presets};
+use pfc::rapier::{
+    AircraftId, AircraftPose, Error, FarColliders, Ground, Spawn, World, WorldConfig, presets,
+};
 
 #[test]
 fn agl_sees_terrain_under_the_aircraft_but_not_other_aircraft() {
@@ -176,58 +178,140 @@ fn ccd_stops_a_dive_at_the_ground() {
     println!("without CCD: lowest y = {lowest}");
 }
 
-/// A far-away kinematic body makes the scene a moving one: rapier's CCD then runs every step, in
-/// bullet mode. Far from it, the aircraft must not notice: running CCD only where an aircraft can
-/// reach the scene, and sweeping fixed colliders only, change no bit.
-#[test]
-fn ccd_only_near_the_scene_changes_no_bit() {
+/// Taking off, landing hard and diving into the ground, while another flies on high: the step
+/// digests. A far-away kinematic body (`moving_scene`) makes the scene a moving one: rapier's CCD
+/// then runs every step, in bullet mode, and the colliders stay on.
+fn rough_day(config: WorldConfig, moving_scene: bool) -> Vec<u64> {
     let trainer = std::sync::Arc::new(presets::trainer());
     let g = gear_height(&trainer);
-    let run = |moving_scene: bool| {
-        let mut w = World::default();
-        // Taking off, landing hard and diving into the ground, while another flies on high.
-        w.spawn(
+    let mut w = World::new(config);
+    w.spawn(
+        trainer.clone(),
+        &Spawn::on_runway(g).controls(ControlInputs {
+            throttle: 1.0,
+            pitch: 0.25,
+            ..Default::default()
+        }),
+    );
+    w.spawn(
+        trainer.clone(),
+        &Spawn::new(AircraftPose::at(Vec3::new(300.0, 12.0, 0.0)))
+            .velocity(Vec3::new(0.0, -6.0, -40.0)),
+    );
+    w.spawn(
+        trainer.clone(),
+        &Spawn::new(AircraftPose::from_attitude(
+            Vec3::new(-300.0, 80.0, 0.0),
+            0.0,
+            -60.0,
+            0.0,
+        ))
+        .forward_speed(400.0),
+    );
+    w.spawn_trimmed(trainer.clone(), Vec3::new(0.0, 900.0, 600.0), 45.0, 50.0)
+        .unwrap();
+    if moving_scene {
+        use pfc::rapier::rapier3d::prelude::RigidBodyBuilder;
+        let h = w.bodies.insert(
+            RigidBodyBuilder::kinematic_position_based()
+                .translation(Vector::new(15_000.0, 50.0, 15_000.0)),
+        );
+        let c = ColliderBuilder::cuboid(5.0, 5.0, 5.0).build();
+        w.colliders.insert_with_parent(c, h, &mut w.bodies);
+    }
+    (0..1500)
+        .map(|_| {
+            w.step();
+            w.digest()
+        })
+        .collect()
+}
+
+fn first_difference(a: &[u64], b: &[u64]) -> Option<usize> {
+    a.iter().zip(b).position(|(x, y)| x != y)
+}
+
+/// Running rapier's CCD only where an aircraft can reach the scene, and sweeping fixed colliders
+/// only, change no bit; CCD itself does change the numbers of this day.
+#[test]
+fn ccd_only_near_the_scene_changes_no_bit() {
+    let gated = rough_day(WorldConfig::default(), false);
+    let always = rough_day(WorldConfig::default(), true);
+    assert_eq!(first_difference(&gated, &always), None);
+    let off = rough_day(
+        WorldConfig {
+            ccd: false,
+            ..Default::default()
+        },
+        false,
+    );
+    assert_ne!(first_difference(&gated, &off), None);
+}
+
+/// `FarColliders::Disable`: an aircraft in flight is bit for bit the same; one that comes down to
+/// land gets its colliders back in time and lands the same way (in ground contact rapier's solver
+/// order depends on what else is in the broad phase, so only to within a few centimetres).
+#[test]
+fn far_colliders_disabled_change_nothing_in_flight_and_come_back_to_land() {
+    let trainer = std::sync::Arc::new(presets::trainer());
+    let g = gear_height(&trainer);
+    let run = |far_colliders: FarColliders| {
+        let mut w = World::new(WorldConfig {
+            far_colliders,
+            ..Default::default()
+        });
+        let (high, _) = w
+            .spawn_trimmed(trainer.clone(), Vec3::new(0.0, 900.0, 600.0), 45.0, 50.0)
+            .unwrap();
+        let landing = w.spawn(
             trainer.clone(),
-            &Spawn::on_runway(g).controls(ControlInputs {
-                throttle: 1.0,
-                pitch: 0.25,
+            &Spawn::new(AircraftPose::from_attitude(
+                Vec3::new(300.0, 60.0, 0.0),
+                0.0,
+                4.0,
+                0.0,
+            ))
+            .velocity(Vec3::new(0.0, -2.5, -38.0))
+            .engine_rpm(900.0)
+            .controls(ControlInputs {
+                pitch: 0.15,
+                throttle: 0.05,
                 ..Default::default()
             }),
         );
-        w.spawn(
-            trainer.clone(),
-            &Spawn::new(AircraftPose::at(Vec3::new(300.0, 12.0, 0.0)))
-                .velocity(Vec3::new(0.0, -6.0, -40.0)),
-        );
-        w.spawn(
-            trainer.clone(),
-            &Spawn::new(AircraftPose::from_attitude(
-                Vec3::new(-300.0, 80.0, 0.0),
-                0.0,
-                -60.0,
-                0.0,
-            ))
-            .forward_speed(400.0),
-        );
-        w.spawn_trimmed(trainer.clone(), Vec3::new(0.0, 900.0, 600.0), 45.0, 50.0)
-            .unwrap();
-        if moving_scene {
-            use pfc::rapier::rapier3d::prelude::RigidBodyBuilder;
-            let h = w.bodies.insert(
-                RigidBodyBuilder::kinematic_position_based()
-                    .translation(Vector::new(15_000.0, 50.0, 15_000.0)),
-            );
-            let c = ColliderBuilder::cuboid(5.0, 5.0, 5.0).build();
-            w.colliders.insert_with_parent(c, h, &mut w.bodies);
-        }
-        let mut digests = Vec::new();
-        for _ in 0..1500 {
+        let enabled = |w: &World, id| {
+            w.aircraft_colliders(id)
+                .unwrap()
+                .iter()
+                .all(|c| w.colliders[*c].is_enabled())
+        };
+        let mut high_bits = Vec::new();
+        let mut lowest = Real::MAX;
+        for _ in 0..3600 {
             w.step();
-            digests.push(w.digest());
+            let b = w.body_state(high).unwrap();
+            high_bits.push((b.position, b.linear_velocity, b.orientation.coords));
+            lowest = lowest.min(w.body_state(landing).unwrap().position.y);
         }
-        digests
+        let touched = w
+            .narrow_phase
+            .contact_pairs()
+            .any(|p| p.has_any_active_contact());
+        assert!(
+            touched,
+            "{far_colliders:?}: no ground contact, at {:?}",
+            w.body_state(landing).unwrap().position
+        );
+        assert!(enabled(&w, landing));
+        assert_eq!(enabled(&w, high), far_colliders == FarColliders::Keep);
+        assert!(lowest > g - 0.1, "{far_colliders:?}: sank to {lowest}");
+        (high_bits, w.body_state(landing).unwrap().position)
     };
-    let (a, b) = (run(false), run(true));
-    let first = a.iter().zip(&b).position(|(x, y)| x != y);
-    assert_eq!(first, None, "first differing step");
+    let (keep_high, keep_landed) = run(FarColliders::Keep);
+    let (lean_high, lean_landed) = run(FarColliders::Disable);
+    assert!(keep_high == lean_high, "the aircraft in flight differs");
+    assert!(
+        (keep_landed - lean_landed).norm() < 0.5,
+        "{keep_landed:?} vs {lean_landed:?}"
+    );
 }

@@ -19,7 +19,8 @@ use pfc_core::model::{self, BodyState, Environment, Inputs, Output, State};
 use pfc_core::wind::ConstantWind;
 use pfc_rapier::trim::{self, Trim};
 use pfc_rapier::world::{
-    AircraftId, AircraftPose, Spawn, World, WorldConfig, attitude, default_gust_seed, gear_height,
+    AircraftId, AircraftPose, FarColliders, Spawn, World, WorldConfig, attitude, default_gust_seed,
+    gear_height,
 };
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
@@ -62,11 +63,16 @@ pub fn seed_arg(seed: i128) -> Result<u64> {
 /// at 1/120 s) from tunnelling through it. The world runs it only in the steps where an aircraft
 /// can reach the ground within the step (same results as every step), so in flight it costs
 /// nothing; `ccd=False` turns it off, which only saves time near the ground.
+///
+/// The aircraft's colliders are off while they are far from the ground
+/// ([`FarColliders::Disable`]): Python has no scene queries that would miss them, and rapier's broad
+/// phase then costs nothing in flight.
 pub fn new_world(dt: Real, seed: u64, ccd: bool) -> World {
     World::new(WorldConfig {
         dt,
         seed,
         ccd,
+        far_colliders: FarColliders::Disable,
         ..WorldConfig::default()
     })
 }

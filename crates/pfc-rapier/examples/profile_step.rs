@@ -46,6 +46,11 @@ fn main() {
     let env = |k: &str| std::env::var(k).ok().and_then(|v| v.parse::<usize>().ok());
     let mut w = World::new(pfc_rapier::WorldConfig {
         ccd: env("PFC_CCD").is_none_or(|v| v != 0),
+        far_colliders: if env("PFC_FAR_OFF").is_some_and(|v| v != 0) {
+            pfc_rapier::FarColliders::Disable
+        } else {
+            pfc_rapier::FarColliders::Keep
+        },
         ..Default::default()
     });
     if let Some(v) = env("PFC_ITERS") {
@@ -104,6 +109,19 @@ fn main() {
         } else {
             w.spawn_trimmed(trainer.clone(), p, 0.0, 50.0).unwrap();
         }
+    }
+    if env("PFC_NO_COLLIDERS").is_some() {
+        let ids: Vec<_> = w.aircraft_ids().collect();
+        for id in ids {
+            for h in w.aircraft_colliders(id).unwrap().to_vec() {
+                w.colliders.get_mut(h).unwrap().set_enabled(false);
+            }
+        }
+    }
+    if env("PFC_BVH_NONE").is_some() {
+        w.broad_phase = pfc_rapier::rapier3d::prelude::BroadPhaseBvh::with_optimization_strategy(
+            pfc_rapier::rapier3d::geometry::BvhOptimizationStrategy::None,
+        );
     }
     w.step();
     let t = std::time::Instant::now();

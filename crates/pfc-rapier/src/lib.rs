@@ -80,4 +80,4 @@ pub use rapier3d;
 pub use replica::Replica;
 pub use snapshot::WorldSnapshot;
 pub use trim::Trim;
-pub use world::{AircraftId, AircraftPose, Ground, Role, Spawn, World, WorldConfig};
+pub use world::{AircraftId, AircraftPose, FarColliders, Ground, Role, Spawn, World, WorldConfig};

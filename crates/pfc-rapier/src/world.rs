@@ -19,9 +19,13 @@
 //! - **rapier's traps**: the 400 m/s speed cap is lifted
 //!   (`normalized_max_linear_velocity = Real::MAX`) so that pfc's guards set the limits; the mass
 //!   properties come from the definition (mass, principal inertia, centre of mass) through
-//!   `additional_mass_properties`, the colliders are massless (density 0), and the mass is valid
+//!   `additional_mass_properties`, the colliders are massless (with mass properties that are
+//!   exactly zero in the body frame, so the body's are exactly the definition's), and the mass is valid
 //!   before the first step (`recompute_mass_properties_from_colliders` right after insertion); the
 //!   bodies never sleep; the flight model applies impulses, so no force piles up between steps.
+//! - **Work only where it matters**: rapier's CCD runs only in the steps where an aircraft can
+//!   reach a scene collider ([`WorldConfig::ccd`]), and with [`FarColliders::Disable`] an aircraft
+//!   far from the scene leaves rapier's broad phase altogether.
 //! - **Weather**: one [`WeatherSource`] for the whole world, calm by default.
 //! - **Gusts**: each aircraft's gust phase seed can be given at spawn ([`Spawn::gust_seed`]);
 //!   by default it is derived from [`WorldConfig::seed`] and the aircraft's index.
@@ -120,6 +124,23 @@ pub struct WorldConfig {
     /// colliders and, when the scene has dynamic or kinematic bodies, those too (rapier's "bullet"
     /// CCD; the pass then runs every step). `false` turns CCD off altogether.
     pub ccd: bool,
+    /// What happens to an aircraft's colliders while it cannot reach the scene.
+    pub far_colliders: FarColliders,
+}
+
+/// What happens to an aircraft's colliders while it is far from every scene collider.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum FarColliders {
+    /// They stay enabled: rapier's broad phase updates them every step, and scene queries (rays,
+    /// shape casts) of your own see the aircraft everywhere.
+    #[default]
+    Keep,
+    /// They are disabled while the aircraft cannot reach a scene collider within the step (with
+    /// a few metres to spare), and enabled again before it can: the broad phase then has nothing
+    /// to do for an aircraft in flight, about a third of its step. The flight is the same (the
+    /// colliders are massless, and contact needs the scene); your own scene queries do not see
+    /// the aircraft while they are off. With dynamic or kinematic scene bodies they stay on.
+    Disable,
 }
 
 impl Default for WorldConfig {
@@ -132,6 +153,7 @@ impl Default for WorldConfig {
             ground: Ground::Runway,
             role: Role::Authority,
             ccd: true,
+            far_colliders: FarColliders::Keep,
         }
     }
 }
@@ -299,6 +321,8 @@ pub(crate) struct Slot {
     pub(crate) replica: Option<Replica>,
     /// Radius of a sphere about the centre of mass that holds every collider, m.
     pub(crate) radius: Real,
+    /// Whether the aircraft's colliders are enabled (see [`FarColliders`]).
+    pub(crate) colliders_on: bool,
 }
 
 /// A rapier world with a ground, any number of aircraft, a weather source and a fixed step.
@@ -482,9 +506,10 @@ impl World {
                 ColliderKind::Ball => ColliderBuilder::ball(c.radius),
                 ColliderKind::Capsule => ColliderBuilder::capsule_z(c.half_height, c.radius),
             };
+            let offset = convert::array_to_rapier(c.position);
             let collider = shape
-                .translation(convert::array_to_rapier(c.position))
-                .density(0.0)
+                .translation(offset)
+                .mass_properties(massless_at(offset))
                 .friction(c.friction)
                 .friction_combine_rule(CoefficientCombineRule::Min)
                 .restitution(c.restitution)
@@ -516,6 +541,7 @@ impl World {
             agl: spawn.pose.position.y,
             replica,
             radius: collider_radius(&aircraft),
+            colliders_on: true,
         }));
         AircraftId(index)
     }
@@ -756,22 +782,20 @@ impl World {
         // Bullet CCD (sweeps against dynamic and kinematic bodies) only matters when the scene has
         // some; against fixed colliders rapier sweeps every fast body anyway.
         let bullets = self.config.ccd && moving_scene;
+        let lean = self.config.far_colliders == FarColliders::Disable;
         let mut aabbs = std::mem::take(&mut self.scene_aabbs);
         aabbs.clear();
-        let proximity = if !self.config.ccd {
+        let proximity = if !(self.config.ccd || lean) {
             Proximity::Off
         } else if moving_scene {
             Proximity::Always
         } else if !use_bvh && scene.len() <= AGL_BRUTE_FORCE_MAX_COLLIDERS {
+            let skin = self.integration_parameters.prediction_distance();
             aabbs.extend(
                 scene
                     .iter()
                     .filter_map(|h| self.colliders.get(*h))
-                    .map(|c| {
-                        c.compute_aabb().loosened(
-                            self.integration_parameters.prediction_distance() + CCD_MARGIN_M,
-                        )
-                    }),
+                    .map(|c| c.compute_aabb().loosened(skin)),
             );
             Proximity::List
         } else if use_bvh {
@@ -779,7 +803,24 @@ impl World {
         } else {
             Proximity::Always
         };
-        let mut ccd = proximity == Proximity::Always;
+        let reaches = |reach: &Aabb, bodies: &RigidBodySet, colliders: &ColliderSet| match proximity
+        {
+            Proximity::Off => false,
+            Proximity::Always => true,
+            Proximity::List => aabbs.iter().any(|a| a.intersects(reach)),
+            Proximity::BroadPhase => self
+                .broad_phase
+                .as_query_pipeline(
+                    self.narrow_phase.query_dispatcher(),
+                    bodies,
+                    colliders,
+                    agl_filter(None),
+                )
+                .intersect_aabb_conservative(*reach)
+                .next()
+                .is_some(),
+        };
+        let mut ccd = self.config.ccd && proximity == Proximity::Always;
         let g = self.config.gravity.abs();
         for s in self.slots.iter_mut().flatten() {
             let handle = s.flight.handle();
@@ -807,22 +848,36 @@ impl World {
             if b.is_ccd_enabled() != bullets {
                 b.enable_ccd(bullets);
             }
-            if !ccd && proximity != Proximity::Off {
-                let reach = reach_aabb(b, s.radius, g, h);
-                ccd = match proximity {
-                    Proximity::List => aabbs.iter().any(|a| a.intersects(&reach)),
-                    _ => self
-                        .broad_phase
-                        .as_query_pipeline(
-                            self.narrow_phase.query_dispatcher(),
-                            &self.bodies,
-                            &self.colliders,
-                            agl_filter(None),
-                        )
-                        .intersect_aabb_conservative(reach)
-                        .next()
-                        .is_some(),
+            let b = &self.bodies[handle];
+            if lean {
+                // On a little before the aircraft can reach the scene, off again only well clear of
+                // it, so that they do not flicker at the boundary.
+                let margin = if s.colliders_on {
+                    COLLIDERS_OFF_MARGIN_M
+                } else {
+                    COLLIDERS_ON_MARGIN_M
                 };
+                let near = reaches(
+                    &reach_aabb(b, s.radius, g, h, margin),
+                    &self.bodies,
+                    &self.colliders,
+                );
+                if near != s.colliders_on {
+                    s.colliders_on = near;
+                    for c in &s.colliders {
+                        if let Some(c) = self.colliders.get_mut(*c) {
+                            c.set_enabled(near);
+                        }
+                    }
+                }
+            }
+            // An aircraft whose colliders are off is too far from the scene for CCD to matter.
+            if self.config.ccd && !ccd && s.colliders_on {
+                ccd = reaches(
+                    &reach_aabb(&self.bodies[handle], s.radius, g, h, CCD_MARGIN_M),
+                    &self.bodies,
+                    &self.colliders,
+                );
             }
         }
         self.scene_buffer = scene;
@@ -969,10 +1024,11 @@ fn scene_colliders(
     moving
 }
 
-/// How [`World::step`] decides whether rapier's CCD runs.
+/// How [`World::step`] tells whether an aircraft can reach the scene (for CCD and
+/// [`FarColliders::Disable`]).
 #[derive(Clone, Copy, PartialEq, Eq)]
 enum Proximity {
-    /// [`WorldConfig::ccd`] is off.
+    /// Nobody asks.
     Off,
     /// Every step (a moving scene, or a big scene the broad phase does not know yet).
     Always,
@@ -982,17 +1038,36 @@ enum Proximity {
     BroadPhase,
 }
 
-/// Extra room around an aircraft's reach and the scene's boxes in the CCD proximity test, m.
+/// Extra room around an aircraft's reach in the CCD proximity test, m.
 const CCD_MARGIN_M: Real = 1.0;
+/// Extra room around an aircraft's reach that turns its colliders back on
+/// ([`FarColliders::Disable`]), m: more than [`CCD_MARGIN_M`], so that CCD always has them.
+const COLLIDERS_ON_MARGIN_M: Real = 2.0;
+/// Extra room around an aircraft's reach that must be clear of the scene to turn its colliders
+/// off, m.
+const COLLIDERS_OFF_MARGIN_M: Real = 10.0;
 
 /// A box holding every point of a body's colliders during the next rapier step of `h` seconds,
 /// with room to spare: the sphere of `radius` about the centre of mass, moved by the velocity (and
-/// gravity `g`) and swept by the rotation, twice over.
-fn reach_aabb(body: &RigidBody, radius: Real, g: Real, h: Real) -> Aabb {
+/// gravity `g`) and swept by the rotation, twice over, then grown by `margin`.
+fn reach_aabb(body: &RigidBody, radius: Real, g: Real, h: Real, margin: Real) -> Aabb {
     let motion = (body.linvel().length() + g * h) * h + body.angvel().length() * radius * h;
-    let r = radius + 2.0 * motion + CCD_MARGIN_M;
+    let r = radius + 2.0 * motion + margin;
     let c = body.center_of_mass();
     Aabb::new(c - Vector::splat(r), c + Vector::splat(r))
+}
+
+/// Mass properties of no mass for a collider at `offset` in its body: once rapier moves them to the
+/// body frame they are exactly zero, so rapier's sum over the colliders skips them and the body's
+/// mass properties are exactly the definition's, whether the colliders are enabled or not. (A
+/// collider of density 0 has zero mass but a centre of mass at `offset`; rapier's sum then runs the
+/// definition's inertia through an eigen-decomposition, a last-bit rounding that would also differ
+/// with the colliders off, [`FarColliders::Disable`].)
+fn massless_at(offset: Vector) -> MassProperties {
+    MassProperties {
+        local_com: -offset,
+        ..MassProperties::default()
+    }
 }
 
 /// The radius of a sphere about the centre of mass that holds every collider of `aircraft`, m.
