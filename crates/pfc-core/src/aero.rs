@@ -138,7 +138,7 @@ pub struct Coefficients {
 /// `delta` is clamped to ±45° ([`MAX_DEFLECTION`]) here, whatever the caller passed.
 #[inline]
 pub fn coefficients(p: &AeroParams, alpha: Real, delta: Real) -> Coefficients {
-    coefficients_with(p, &AeroConstants::new(p), Angle::new(alpha), delta)
+    coefficients_with(p, &AeroConstants::for_one_call(p), Angle::new(alpha), delta)
 }
 
 /// An angle with its sine and cosine, so that angle sums need no trigonometry.
@@ -189,7 +189,8 @@ pub(crate) struct AeroConstants {
     f: Real,
     /// Khan & Nahon: 1/(π·AR), induced angle per unit Cl.
     inv_pi_ar: Real,
-    /// Khan & Nahon: the finite-plate term 0.41·(1 − e^(−17/AR)) of the stalled normal force.
+    /// Khan & Nahon: the finite-plate term 0.41·(1 − e^(−17/AR)) of the stalled normal force; NaN
+    /// when [`AeroConstants::for_one_call`] left it for the stall to compute.
     finite: Real,
 }
 
@@ -197,6 +198,18 @@ impl AeroConstants {
     /// The constants of `p`'s lift model (unused zeros for the other model).
     #[inline]
     pub(crate) fn new(p: &AeroParams) -> Self {
+        Self::build(p, true)
+    }
+
+    /// [`AeroConstants::new`] for one evaluation: the exponential of the finite-plate term, which
+    /// only the stall needs, is left to it.
+    #[inline]
+    fn for_one_call(p: &AeroParams) -> Self {
+        Self::build(p, false)
+    }
+
+    #[inline]
+    fn build(p: &AeroParams, with_finite_plate: bool) -> Self {
         match p.model {
             LiftModel::Spec => Self {
                 induced: if p.aspect_ratio > 0.0 && p.efficiency > 0.0 {
@@ -213,10 +226,24 @@ impl AeroConstants {
                     tau: kn_flap_effectiveness(e),
                     f: math::clamp(1.0 - 0.5 * (e - 0.1) / 0.3, 0.0, 1.0),
                     inv_pi_ar: 1.0 / (PI * p.aspect_ratio),
-                    finite: kn_finite_plate(p.aspect_ratio),
+                    finite: if with_finite_plate {
+                        kn_finite_plate(p.aspect_ratio)
+                    } else {
+                        Real::NAN
+                    },
                     ..Self::default()
                 }
             }
+        }
+    }
+
+    /// The finite-plate term, from the table or computed now.
+    #[inline]
+    fn finite_plate(&self, p: &AeroParams) -> Real {
+        if self.finite.is_nan() {
+            kn_finite_plate(p.aspect_ratio)
+        } else {
+            self.finite
         }
     }
 }
@@ -426,7 +453,7 @@ fn kn_stalled(p: &AeroParams, k: &AeroConstants, s: &KnSetup, alpha: Real) -> Co
     };
     let ae = alpha - s.alpha0 - alpha_i;
     let (sin, cos) = math::sin_cos_poly(ae);
-    let cn = kn_normal(s.cd90, sin, k.finite);
+    let cn = kn_normal(s.cd90, sin, k.finite_plate(p));
     let ct = 0.5 * p.skin_friction * cos;
     Coefficients {
         cl: cn * cos - ct * sin,
@@ -597,7 +624,7 @@ pub fn surface_force_in(
     if !flow.active {
         return SurfaceForce::default();
     }
-    surface_force_at(p, &AeroConstants::new(p), frame, flow, delta)
+    surface_force_at(p, &AeroConstants::for_one_call(p), frame, flow, delta)
 }
 
 /// [`surface_force_in`] for an active flow, with the panel's constants already computed (`k` from

@@ -44,13 +44,16 @@
 //!
 //! | feature | default | what it does |
 //! |---|---|---|
-//! | `std` | yes | float math through std |
-//! | `libm` | no | float math through the pure-Rust `libm` crate, for `no_std` targets |
+//! | `std` | yes | float math through std (the platform's libm) |
+//! | `libm` | no | float math through the pure-Rust `libm` crate, for `no_std` targets; with `std` on too, `libm` still wins, so that a deterministic build does not depend on the platform's libm (pfc-rapier's `enhanced-determinism` turns it on) |
 //! | `serde` | no | `Serialize`/`Deserialize` for every definition type |
 //! | `toml` | no | `aircraft::AircraftDef::from_toml_str` and `to_toml_string` (implies `serde` and `std`) |
 //!
 //! One of `std` or `libm` is required. A `no_std` build:
 //! `cargo build -p pfc-core --no-default-features --features libm --target thumbv7em-none-eabihf`.
+//! The tick's own sines, cosines and arc tangents come from [`math`]'s polynomial kernels, which
+//! give the same bits with either feature on every platform; the features choose the math of
+//! everything else (setup-time constants, the stall's rare branches, the atmosphere).
 //!
 //! ## Modules, one per physical subsystem
 //!
@@ -72,7 +75,7 @@
 //!
 //! [`model::step`] runs, every tick: guards → controls → density and AGL → wind and airspeed →
 //! surfaces → fuselage drag → engines → angular damping → signals. The [`model`] module documents each
-//! stage.
+//! stage (and which ones the code evaluates early because nothing before them feeds them).
 //!
 //! ## Frames and units
 //!

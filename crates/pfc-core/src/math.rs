@@ -11,10 +11,12 @@
 //! `x.sin()`.
 //!
 //! **The polynomial kernels** ([`atan2_poly`], [`sin_cos_poly`], [`sin_cos_reduced`]) are what the
-//! tick uses on its hot path: a tick calls them a few dozen times, where a libm call costs as much as
-//! the rest of a panel's arithmetic. They use only `+ − × ÷` and comparisons, which IEEE 754 rounds
-//! the same way everywhere (Rust never fuses them into FMAs), so they give the same bits on every
-//! platform and with either feature. Their coefficients are minimax fits (Remez) of the classic
+//! tick uses on its hot path: it needs a few dozen sines, cosines and arc tangents, where one libm call
+//! costs as much as the rest of a panel's arithmetic, and the kernels inline and run several panels
+//! side by side in vector registers. They use only `+ − × ÷`, comparisons and sign-bit operations,
+//! which IEEE 754 rounds the same way everywhere (Rust never fuses them into FMAs), so they give the
+//! same bits on every platform and with either feature: the `libm` feature does not replace them,
+//! since a deterministic build gains nothing from it and should run the same numbers as any other. Their coefficients are minimax fits (Remez) of the classic
 //! shapes: `atan s = s + s·t·P(t)` with `t = s²` on `s ∈ [0, 1]` (8 coefficients), and
 //! `sin r = r + r·t·S(t)`, `cos r = 1 − t/2 + t²·C(t)` on `r ∈ [−π/4, π/4]` (3 coefficients each).
 //! Measured against `f64` references over dense sweeps (the tests in `tests/math_poly.rs`):

@@ -17,6 +17,18 @@
 //! 8. **Angular damping** ([`crate::damping`]): the multiplier for the angular velocity.
 //! 9. **Signals** ([`crate::signals`]): computed from this tick's state and sanitized.
 //!
+//! The engines depend only on the controls, so the code evaluates them right after stage 2, while the
+//! wind is still being assembled; that changes no number, only how busy the processor stays.
+//!
+//! # Cost
+//!
+//! A tick of an 8-panel aircraft takes a few hundred nanoseconds (`benches/core_bench.rs`). Panels go
+//! eight at a time: the angles of attack, the forces, their rotation to the world and the world
+//! points run side by side in vector registers; the lift models, which branch, run one panel at a
+//! time (the spec model's attached flow runs in the lanes too). The numbers are those of
+//! [`crate::aero::surface_force`] panel by panel, bit for bit (`tests/tick.rs` checks). The tick
+//! calls no libm function in ordinary flight: its trigonometry is [`crate::math`]'s polynomials.
+//!
 //! The caller then writes the guarded velocities back to its body when [`GuardReport`] says so,
 //! sets the damped angular velocity, applies the impulses and steps its physics. That is what
 //! `pfc-rapier` does; any other engine can do the same.
@@ -549,13 +561,14 @@ fn update_signals(
     let (right, up) = (rot.column(0), rot.column(1));
     let fwd = -rot.column(2);
     if let (Some(prev), true) = (state.prev_velocity, dt > 0.0) {
-        let accel = (v - prev) / dt + Vec3::new(0.0, GRAVITY, 0.0);
-        let raw = accel.dot(&up) / GRAVITY;
+        const INV_GRAVITY: Real = 1.0 / GRAVITY;
+        let accel = (v - prev) * (1.0 / dt) + Vec3::new(0.0, GRAVITY, 0.0);
+        let raw = accel.dot(&up) * INV_GRAVITY;
         state.g_load += G_LOAD_SMOOTHING * (raw - state.g_load);
     }
     state.prev_velocity = Some(v);
 
-    let max_rpm = def.engine.max_rpm;
+    let inv_max_rpm = 1.0 / def.engine.max_rpm;
     let max_def_deg = def.max_control_deflection_deg;
     let a = state.applied;
     // The five angles side by side. asin(u.y) of a unit vector u is atan2(u.y, √(u.x² + u.z²)), and
@@ -589,9 +602,9 @@ fn update_signals(
     s.altitude_agl_m = safe_num(agl);
     s.climb_rate_ms = v.y;
     s.g_load = safe_num(state.g_load);
-    s.rpm = mean_rpm / max_rpm;
+    s.rpm = mean_rpm * inv_max_rpm;
     s.main_rotor_rpm_scaled = if mean_rpm > 1.0 {
-        0.45 + 0.55 * mean_rpm / max_rpm
+        0.45 + 0.55 * s.rpm
     } else {
         0.0
     };
@@ -611,7 +624,7 @@ fn update_signals(
         .zip(s.propeller_angle_deg.iter_mut())
         .zip(state.engines.iter())
     {
-        *r = e.rpm / max_rpm;
+        *r = e.rpm * inv_max_rpm;
         *p = safe_num(e.propeller_angle_deg);
     }
     debug_assert!(
