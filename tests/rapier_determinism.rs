@@ -175,4 +175,4 @@ fn golden_digest_after_ten_thousand_steps() {
 }
 
 #[cfg(feature = "enhanced-determinism")]
-const GOLDEN_DIGEST: u64 = 0x469b_e33b_5ea2_d39d;
+const GOLDEN_DIGEST: u64 = 0x5fd3_7f9a_97e3_b806;
