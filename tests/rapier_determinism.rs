@@ -97,6 +97,36 @@ fn an_aircraft_among_seven_others_evolves_exactly_as_alone() {
     }
 }
 
+/// The same with company on the runway: rapier then solves the world in two groups, the
+/// aircraft on the ground in all its substeps, the one in flight in one.
+#[test]
+fn an_aircraft_in_flight_evolves_as_alone_while_others_roll_on_the_runway() {
+    let trainer = std::sync::Arc::new(presets::trainer());
+    let g = pfc::rapier::world::gear_height(&trainer);
+    let here = Vec3::new(0.0, 600.0, 0.0);
+    let mut alone = World::default();
+    alone.set_weather(windy());
+    let a = alone.spawn(trainer.clone(), &flying(here, 0.7));
+
+    let mut crowd = World::default();
+    crowd.set_weather(windy());
+    let rolling = |x: Real| {
+        Spawn::new(AircraftPose::at(Vec3::new(x, g, 0.0))).controls(ControlInputs {
+            throttle: 1.0,
+            pitch: 0.2,
+            ..Default::default()
+        })
+    };
+    crowd.spawn(trainer.clone(), &rolling(-100.0));
+    let c = crowd.spawn(trainer.clone(), &flying(here, 0.7));
+    crowd.spawn(trainer.clone(), &rolling(100.0));
+    for step in 0..600 {
+        alone.step();
+        crowd.step();
+        assert_eq!(bits(&alone, a), bits(&crowd, c), "diverged at step {step}");
+    }
+}
+
 #[test]
 fn a_restored_snapshot_replays_bit_identically_through_ground_contact() {
     let trainer = presets::trainer();

@@ -185,6 +185,9 @@ fn rough_day(config: WorldConfig, moving_scene: bool) -> Vec<u64> {
     let trainer = std::sync::Arc::new(presets::trainer());
     let g = gear_height(&trainer);
     let mut w = World::new(config);
+    // One solver substep for everybody: a moving scene would otherwise bring the contact substeps
+    // back to the aircraft in flight (see `World::step`).
+    w.integration_parameters.num_solver_iterations = 1;
     w.spawn(
         trainer.clone(),
         &Spawn::on_runway(g).controls(ControlInputs {

@@ -24,8 +24,11 @@
 //!   before the first step (`recompute_mass_properties_from_colliders` right after insertion); the
 //!   bodies never sleep; the flight model applies impulses, so no force piles up between steps.
 //! - **Work only where it matters**: rapier's CCD runs only in the steps where an aircraft can
-//!   reach a scene collider ([`WorldConfig::ccd`]), and with [`FarColliders::Disable`] an aircraft
-//!   far from the scene leaves rapier's broad phase altogether.
+//!   reach a scene collider ([`WorldConfig::ccd`]); when the world holds no bodies but the
+//!   aircraft, an aircraft far from the scene is solved in one substep instead of
+//!   `num_solver_iterations` (those are for contacts); and with [`FarColliders::Disable`] it
+//!   leaves rapier's broad phase altogether. The world sets the aircraft bodies'
+//!   `additional_solver_iterations` itself.
 //! - **Weather**: one [`WeatherSource`] for the whole world, calm by default.
 //! - **Gusts**: each aircraft's gust phase seed can be given at spawn ([`Spawn::gust_seed`]);
 //!   by default it is derived from [`WorldConfig::seed`] and the aircraft's index.
@@ -323,6 +326,8 @@ pub(crate) struct Slot {
     pub(crate) radius: Real,
     /// Whether the aircraft's colliders are enabled (see [`FarColliders`]).
     pub(crate) colliders_on: bool,
+    /// Whether the aircraft may reach the scene soon (see `World::apply_flight_models`).
+    pub(crate) near: bool,
 }
 
 /// A rapier world with a ground, any number of aircraft, a weather source and a fixed step.
@@ -542,6 +547,7 @@ impl World {
             replica,
             radius: collider_radius(&aircraft),
             colliders_on: true,
+            near: true,
         }));
         AircraftId(index)
     }
@@ -735,7 +741,7 @@ impl World {
     pub fn step(&mut self) {
         let h = self.integration_parameters.dt;
         for _ in 0..self.config.substeps {
-            let ccd = match self.config.role {
+            let plan = match self.config.role {
                 Role::Authority => self.apply_flight_models(h),
                 Role::Replica => {
                     for s in self.slots.iter_mut().flatten() {
@@ -743,14 +749,19 @@ impl World {
                             r.advance(h);
                         }
                     }
-                    true
+                    Plan::default()
                 }
             };
+            let mut params = self.integration_parameters;
             // rapier's CCD only clamps a body that would hit something within the step; when no
             // aircraft can reach a scene collider, skipping the pass gives the same result.
-            let mut params = self.integration_parameters;
-            if !ccd {
+            if !plan.ccd {
                 params.max_ccd_substeps = 0;
+            }
+            // One solver substep, plus the others for the aircraft near the scene (see
+            // `apply_flight_models`).
+            if plan.one_substep {
+                params.num_solver_iterations = 1;
             }
             self.pipeline.step(
                 Vector::new(0.0, -self.config.gravity, 0.0),
@@ -773,9 +784,15 @@ impl World {
         self.steps += 1;
     }
 
-    /// Run every aircraft's flight model for a substep of `h` seconds. Returns whether rapier's CCD
-    /// must run in the rapier step that follows (see [`WorldConfig::ccd`]).
-    fn apply_flight_models(&mut self, h: Real) -> bool {
+    /// Run every aircraft's flight model for a substep of `h` seconds, and plan the rapier step
+    /// that follows.
+    ///
+    /// rapier solves contacts in `num_solver_iterations` substeps (4 by default); a body without
+    /// contacts gains nothing from them but a different rounding. When the world holds nothing but
+    /// aircraft bodies, the rapier step is planned with one substep, and each aircraft that can
+    /// reach the scene gets the others back as rapier's `additional_solver_iterations`; an aircraft
+    /// in contact is then solved exactly as before, one in flight in one substep.
+    fn apply_flight_models(&mut self, h: Real) -> Plan {
         let mut scene = std::mem::take(&mut self.scene_buffer);
         let moving_scene = scene_colliders(&self.bodies, &self.colliders, &mut scene);
         let use_bvh = self.use_bvh(scene.len());
@@ -783,9 +800,11 @@ impl World {
         // some; against fixed colliders rapier sweeps every fast body anyway.
         let bullets = self.config.ccd && moving_scene;
         let lean = self.config.far_colliders == FarColliders::Disable;
+        let substeps = self.integration_parameters.num_solver_iterations.max(1);
+        let one_substep = substeps > 1 && self.bodies.len() == self.slots.iter().flatten().count();
         let mut aabbs = std::mem::take(&mut self.scene_aabbs);
         aabbs.clear();
-        let proximity = if !(self.config.ccd || lean) {
+        let proximity = if !(self.config.ccd || lean || one_substep) {
             Proximity::Off
         } else if moving_scene {
             Proximity::Always
@@ -848,31 +867,36 @@ impl World {
             if b.is_ccd_enabled() != bullets {
                 b.enable_ccd(bullets);
             }
-            let b = &self.bodies[handle];
-            if lean {
-                // On a little before the aircraft can reach the scene, off again only well clear of
-                // it, so that they do not flicker at the boundary.
-                let margin = if s.colliders_on {
-                    COLLIDERS_OFF_MARGIN_M
-                } else {
-                    COLLIDERS_ON_MARGIN_M
-                };
-                let near = reaches(
-                    &reach_aabb(b, s.radius, g, h, margin),
+            if proximity != Proximity::Off {
+                // Near from a little before the aircraft can reach the scene, far again only well
+                // clear of it, so that its colliders do not flicker at the boundary.
+                let margin = if s.near { FAR_MARGIN_M } else { NEAR_MARGIN_M };
+                s.near = reaches(
+                    &reach_aabb(&self.bodies[handle], s.radius, g, h, margin),
                     &self.bodies,
                     &self.colliders,
                 );
-                if near != s.colliders_on {
-                    s.colliders_on = near;
-                    for c in &s.colliders {
-                        if let Some(c) = self.colliders.get_mut(*c) {
-                            c.set_enabled(near);
-                        }
+            }
+            let on = s.near || !lean;
+            if on != s.colliders_on {
+                s.colliders_on = on;
+                for c in &s.colliders {
+                    if let Some(c) = self.colliders.get_mut(*c) {
+                        c.set_enabled(on);
                     }
                 }
             }
-            // An aircraft whose colliders are off is too far from the scene for CCD to matter.
-            if self.config.ccd && !ccd && s.colliders_on {
+            let extra = if one_substep && s.near {
+                substeps - 1
+            } else {
+                0
+            };
+            let b = &mut self.bodies[handle];
+            if b.additional_solver_iterations() != extra {
+                b.set_additional_solver_iterations(extra);
+            }
+            // An aircraft that is not near is too far from the scene for CCD to matter.
+            if self.config.ccd && !ccd && s.near {
                 ccd = reaches(
                     &reach_aabb(&self.bodies[handle], s.radius, g, h, CCD_MARGIN_M),
                     &self.bodies,
@@ -882,7 +906,7 @@ impl World {
         }
         self.scene_buffer = scene;
         self.scene_aabbs = aabbs;
-        ccd
+        Plan { ccd, one_substep }
     }
 
     /// Encode an aircraft's signals for the replicas ([`Signals::encode`]); `out` is cleared first.
@@ -1024,6 +1048,24 @@ fn scene_colliders(
     moving
 }
 
+/// What a rapier step needs, decided by [`World::apply_flight_models`].
+#[derive(Clone, Copy)]
+struct Plan {
+    /// Run rapier's CCD.
+    ccd: bool,
+    /// One solver substep (aircraft near the scene get the others back).
+    one_substep: bool,
+}
+
+impl Default for Plan {
+    fn default() -> Self {
+        Self {
+            ccd: true,
+            one_substep: false,
+        }
+    }
+}
+
 /// How [`World::step`] tells whether an aircraft can reach the scene (for CCD and
 /// [`FarColliders::Disable`]).
 #[derive(Clone, Copy, PartialEq, Eq)]
@@ -1040,12 +1082,13 @@ enum Proximity {
 
 /// Extra room around an aircraft's reach in the CCD proximity test, m.
 const CCD_MARGIN_M: Real = 1.0;
-/// Extra room around an aircraft's reach that turns its colliders back on
-/// ([`FarColliders::Disable`]), m: more than [`CCD_MARGIN_M`], so that CCD always has them.
-const COLLIDERS_ON_MARGIN_M: Real = 2.0;
-/// Extra room around an aircraft's reach that must be clear of the scene to turn its colliders
-/// off, m.
-const COLLIDERS_OFF_MARGIN_M: Real = 10.0;
+/// Extra room around an aircraft's reach that makes it near the scene (colliders on with
+/// [`FarColliders::Disable`], all solver substeps), m: more than [`CCD_MARGIN_M`], so that CCD
+/// always has the colliders.
+const NEAR_MARGIN_M: Real = 2.0;
+/// Extra room around an aircraft's reach that must be clear of the scene for a near aircraft to be
+/// far again, m.
+const FAR_MARGIN_M: Real = 10.0;
 
 /// A box holding every point of a body's colliders during the next rapier step of `h` seconds,
 /// with room to spare: the sphere of `radius` about the centre of mass, moved by the velocity (and
