@@ -445,7 +445,8 @@ pub fn step(
         position: pos,
         dt,
     };
-    // Every lane starts with the shared airflow (none below MIN_AERO_AIRSPEED).
+    // Every lane starts with the shared airflow (none below MIN_AERO_AIRSPEED); with per-surface
+    // airflow each batch fills in its own.
     let mut shared_lanes = LaneFlow::default();
     if aero_on && !per_surface {
         for k in 0..LANES {
@@ -471,19 +472,20 @@ pub fn step(
                 p.mirrored,
             );
         }
-        let own;
-        let flow = if per_surface && aero_on {
-            let mut lanes = LaneFlow::default();
-            for (k, p) in batch.iter().enumerate() {
-                let f = guards::guard_airspeed(v_air_body + w_body.cross(&p.arm)).0;
-                lanes.set(k, &aero::PanelAirflow::new(f, rho));
+        if per_surface && aero_on {
+            // Each panel's own airflow, v + ω × r, into the lanes; padding lanes get none.
+            for k in 0..LANES {
+                let f = match batch.get(k) {
+                    Some(p) => {
+                        let f = guards::guard_airspeed(v_air_body + w_body.cross(&p.arm)).0;
+                        aero::PanelAirflow::new(f, rho)
+                    }
+                    None => aero::PanelAirflow::default(),
+                };
+                shared_lanes.set(k, &f);
             }
-            own = lanes;
-            &own
-        } else {
-            &shared_lanes
-        };
-        let o = lanes.evaluate(batch, flow, &deltas, &frame);
+        }
+        let o = lanes.evaluate(batch, &shared_lanes, &deltas, &frame);
         for k in 0..batch.len().min(impulses.len()).min(surfaces.len()) {
             let force = Vec3::new(o.force[0][k], o.force[1][k], o.force[2][k]);
             let point = Vec3::new(o.point[0][k], o.point[1][k], o.point[2][k]);
@@ -499,7 +501,7 @@ pub fn step(
                 cl: o.cl[k],
                 cd: o.cd[k],
                 cm: o.cm[k],
-                airspeed: flow.speed[k],
+                airspeed: shared_lanes.speed[k],
                 force,
                 point,
             };
