@@ -472,8 +472,11 @@ pub fn step(
                 p.mirrored,
             );
         }
-        if per_surface && aero_on {
-            // Each panel's own airflow, v + ω × r, into the lanes; padding lanes get none.
+        if per_surface
+            && aero_on
+            && !lanes.per_surface_flows(batch.len(), &v_air_body, &w_body, rho, &mut shared_lanes)
+        {
+            // A |v + ω × r|² overflowed somewhere: one panel at a time, as the guard does it.
             for k in 0..LANES {
                 let f = match batch.get(k) {
                     Some(p) => {
@@ -664,6 +667,7 @@ pub(crate) struct PanelLanes {
     forward: [[Real; LANES]; 3],
     span: [[Real; LANES]; 3],
     position: [[Real; LANES]; 3],
+    arm: [[Real; LANES]; 3],
     area: [Real; LANES],
     chord: [Real; LANES],
     /// The lane's panel uses the spec model, whose attached flow the lanes evaluate themselves.
@@ -755,6 +759,7 @@ impl PanelLanes {
                         l.forward[d][k] = p.frame.forward[d];
                         l.span[d][k] = p.frame.span[d];
                         l.position[d][k] = p.position[d];
+                        l.arm[d][k] = p.arm[d];
                     }
                     let a = &p.aero;
                     l.area[k] = a.area;
@@ -772,6 +777,55 @@ impl PanelLanes {
                 l
             })
             .collect()
+    }
+
+    /// The first `n` lanes' airflow v + ω × r (`v`, `w` in the body frame), limited by
+    /// [`guards::guard_airspeed`] and prepared as [`aero::PanelAirflow::new`] does, into `flow`, side by
+    /// side, with the same bits; the other lanes get none. False when some |v + ω × r|² overflowed,
+    /// which the guard measures another way: then `flow` is to be redone one panel at a time.
+    #[inline]
+    fn per_surface_flows(
+        &self,
+        n: usize,
+        v: &Vec3,
+        w: &Vec3,
+        rho: Real,
+        flow: &mut LaneFlow,
+    ) -> bool {
+        const MAX_SQ: Real = guards::MAX_AIRSPEED * guards::MAX_AIRSPEED;
+        const MIN_SQ: Real = aero::MIN_SURFACE_AIRSPEED * aero::MIN_SURFACE_AIRSPEED;
+        let a = &self.arm;
+        let mut measured = true;
+        for k in 0..LANES {
+            // v + ω × r, component by component as nalgebra's cross product.
+            let f = [
+                v.x + (w.y * a[2][k] - w.z * a[1][k]),
+                v.y + (w.z * a[0][k] - w.x * a[2][k]),
+                v.z + (w.x * a[1][k] - w.y * a[0][k]),
+            ];
+            // guards::clamp_length.
+            let sq = f[0] * f[0] + f[1] * f[1] + f[2] * f[2];
+            let over = sq > MAX_SQ;
+            measured &= !over | sq.is_finite();
+            let scale = guards::MAX_AIRSPEED / math::sqrt(sq);
+            let g = [
+                if over { f[0] * scale } else { f[0] },
+                if over { f[1] * scale } else { f[1] },
+                if over { f[2] * scale } else { f[2] },
+            ];
+            // aero::PanelAirflow::new.
+            let speed_sq = g[0] * g[0] + g[1] * g[1] + g[2] * g[2];
+            let on = (speed_sq >= MIN_SQ) & (k < n);
+            let speed = math::sqrt(speed_sq);
+            let inv = 1.0 / speed;
+            for d in 0..3 {
+                flow.v[d][k] = if on { g[d] * inv } else { 0.0 };
+            }
+            flow.q[k] = if on { 0.5 * rho * speed_sq } else { 0.0 };
+            flow.speed[k] = if on { speed } else { 0.0 };
+            flow.on[k] = on;
+        }
+        measured
     }
 
     /// The forces of `batch` (the panels these lanes were built from) in `flow` at deflections
