@@ -794,14 +794,14 @@ impl PanelLanes {
     ) -> bool {
         const MAX_SQ: Real = guards::MAX_AIRSPEED * guards::MAX_AIRSPEED;
         const MIN_SQ: Real = aero::MIN_SURFACE_AIRSPEED * aero::MIN_SURFACE_AIRSPEED;
-        let a = &self.arm;
+        let [ax, ay, az] = &self.arm;
         let mut measured = true;
-        for k in 0..LANES {
+        for (k, ((ax, ay), az)) in ax.iter().zip(ay).zip(az).enumerate() {
             // v + ω × r, component by component as nalgebra's cross product.
             let f = [
-                v.x + (w.y * a[2][k] - w.z * a[1][k]),
-                v.y + (w.z * a[0][k] - w.x * a[2][k]),
-                v.z + (w.x * a[1][k] - w.y * a[0][k]),
+                v.x + (w.y * az - w.z * ay),
+                v.y + (w.z * ax - w.x * az),
+                v.z + (w.x * ay - w.y * ax),
             ];
             // guards::clamp_length.
             let sq = f[0] * f[0] + f[1] * f[1] + f[2] * f[2];
@@ -818,8 +818,8 @@ impl PanelLanes {
             let on = (speed_sq >= MIN_SQ) & (k < n);
             let speed = math::sqrt(speed_sq);
             let inv = 1.0 / speed;
-            for d in 0..3 {
-                flow.v[d][k] = if on { g[d] * inv } else { 0.0 };
+            for (lane, g) in flow.v.iter_mut().zip(g) {
+                lane[k] = if on { g * inv } else { 0.0 };
             }
             flow.q[k] = if on { 0.5 * rho * speed_sq } else { 0.0 };
             flow.speed[k] = if on { speed } else { 0.0 };
