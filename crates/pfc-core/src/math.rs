@@ -119,22 +119,19 @@ pub fn powf(x: Real, y: Real) -> Real {
     }
 }
 
-/// Absolute value (no libm needed).
+/// Absolute value (no libm needed): the sign bit cleared, as IEEE 754's `abs`.
 #[inline]
 pub fn abs(x: Real) -> Real {
-    if x < 0.0 { -x } else { x }
+    Real::from_bits(x.to_bits() & 0x7fff_ffff)
 }
 
-/// `x` limited to `[lo, hi]`. NaN passes through unchanged; callers guard NaN separately.
+/// `x` limited to `[lo, hi]` (`lo ≤ hi`). NaN passes through unchanged; callers guard NaN
+/// separately.
 #[inline]
 pub fn clamp(x: Real, lo: Real, hi: Real) -> Real {
-    if x < lo {
-        lo
-    } else if x > hi {
-        hi
-    } else {
-        x
-    }
+    // Two selects rather than a three-way branch: the processor gets min/max instructions.
+    let y = if x < lo { lo } else { x };
+    if y > hi { hi } else { y }
 }
 
 /// Linear interpolation: `a` at `t = 0`, `b` at `t = 1`.
