@@ -59,9 +59,10 @@ pub const GRID_SPACING_M: Real = 50.0;
 /// another process is using, at the cost of one small rapier world each.
 pub const WORLDS_PER_THREAD: usize = 4;
 
-/// Most aircraft in one world. rapier's step costs more per body in a big world (broad phase, CCD
-/// and cache misses): on the development machine a thread stepped 64-aircraft worlds about 40 %
-/// faster than 256-aircraft ones.
+/// Most aircraft in one world. Each world's rapier step has a fixed cost (about as much as three
+/// aircraft), and rapier's per-body cost grows a little with the world: counted in instructions
+/// (callgrind, 1024 trainers in flight, one thread) a Fleet is cheapest with worlds of 64
+/// (32: +12 %; 128, 256 and 1024: +2 to +3 %), and smaller worlds also stay in the caches.
 pub const MAX_AIRCRAFT_PER_WORLD: usize = 64;
 
 static NEXT_UID: AtomicU64 = AtomicU64::new(1 << 32);
@@ -147,6 +148,8 @@ pub struct Fleet {
     pool: Option<Arc<rayon::ThreadPool>>,
     uid: u64,
     controls: Py<PyArray2<f32>>,
+    /// The controls of the step being run (a copy, reused from step to step).
+    ctrl_buf: Vec<f32>,
     obs_buf: Py<PyArray2<f32>>,
     sig_buf: Py<PyArray2<f32>>,
     observations: Py<PyAny>,
@@ -220,11 +223,12 @@ impl Fleet {
         Ok(())
     }
 
-    /// Copy a `controls` argument into the controls array, after checking it.
-    fn load_controls(&self, py: Python<'_>, controls: &Bound<'_, PyAny>) -> Result<()> {
+    /// Copy a `controls` argument into the controls array, after checking it. Returns `false` when
+    /// `controls` is the controls array itself (nothing checked).
+    fn load_controls(&self, py: Python<'_>, controls: &Bound<'_, PyAny>) -> Result<bool> {
         let mine = self.controls.bind(py);
         if controls.is(mine) {
-            return Ok(());
+            return Ok(false);
         }
         let expected = format!("float32 array of shape ({}, {CTRL})", self.n);
         let arr = controls
@@ -238,22 +242,38 @@ impl Fleet {
             ));
         }
         let src = arr.readonly();
-        let values: Vec<f32> = src.as_array().iter().copied().collect();
         // Checked before the copy, so a rejected array leaves the controls in force untouched.
-        arrays::check_finite("controls", &values, CTRL)?;
+        match src.as_slice() {
+            Ok(values) => arrays::check_finite("controls", values, CTRL)?,
+            Err(_) => {
+                let values: Vec<f32> = src.as_array().iter().copied().collect();
+                arrays::check_finite("controls", &values, CTRL)?;
+            }
+        }
         let mut dst = mine.readwrite();
         dst.as_array_mut().assign(&src.as_array());
+        Ok(true)
+    }
+
+    /// Copy the controls array into `out` (the steps run without the interpreter, while Python
+    /// threads may write to the array), checked finite unless `checked`.
+    fn copy_controls(&self, py: Python<'_>, out: &mut Vec<f32>, checked: bool) -> Result<()> {
+        let c = self.controls.bind(py).readonly();
+        out.clear();
+        match c.as_slice() {
+            Ok(s) => out.extend_from_slice(s),
+            Err(_) => out.extend(c.as_array().iter().copied()),
+        }
+        if !checked {
+            arrays::check_finite("controls", out, CTRL)?;
+        }
         Ok(())
     }
 
-    /// The controls array as a slice, checked finite.
+    /// The controls array, checked finite.
     fn check_controls(&self, py: Python<'_>) -> Result<Vec<f32>> {
-        let c = self.controls.bind(py).readonly();
-        let v: Vec<f32> = match c.as_slice() {
-            Ok(s) => s.to_vec(),
-            Err(_) => c.as_array().iter().copied().collect(),
-        };
-        arrays::check_finite("controls", &v, CTRL)?;
+        let mut v = Vec::new();
+        self.copy_controls(py, &mut v, false)?;
         Ok(v)
     }
 
@@ -390,6 +410,7 @@ impl Fleet {
             pool,
             uid: NEXT_UID.fetch_add(1, Ordering::Relaxed),
             controls: controls.unbind(),
+            ctrl_buf: Vec::new(),
             obs_buf: obs_buf.unbind(),
             sig_buf: sig_buf.unbind(),
             observations: observations.unbind(),
@@ -415,10 +436,15 @@ impl Fleet {
         if n < 0 {
             return Err(Error::argument("n", format!("must be >= 0, got {n}")).into());
         }
-        if let Some(c) = controls {
-            self.load_controls(py, c)?;
+        let checked = match controls {
+            Some(c) => self.load_controls(py, c)?,
+            None => false,
+        };
+        let mut ctrl = std::mem::take(&mut self.ctrl_buf);
+        if let Err(e) = self.copy_controls(py, &mut ctrl, checked) {
+            self.ctrl_buf = ctrl;
+            return Err(e.into());
         }
-        let ctrl = self.check_controls(py)?;
         let obs = self.obs_buf.clone_ref(py);
         let sig = self.sig_buf.clone_ref(py);
         let obs = obs.bind(py);
@@ -427,13 +453,14 @@ impl Fleet {
         let mut sig_rw = sig.readwrite();
         let o = obs_rw.as_slice_mut()?;
         let s = sig_rw.as_slice_mut()?;
-        py.detach(|| {
+        let done = py.detach(|| {
             guard(|| {
                 self.run_parallel(&ctrl, o, s, n as u64);
                 Ok(())
             })
-        })?;
-        Ok(())
+        });
+        self.ctrl_buf = ctrl;
+        Ok(done?)
     }
 
     /// Put every aircraft in trimmed level flight at `airspeed` (m/s) and `altitude` (m) over its
