@@ -4,9 +4,11 @@
 //! `cargo bench --bench rapier_bench -- --warm-up-time 1 --measurement-time 3`
 //!
 //! - `flight/N`: a [`World`] with N trainers in trimmed flight, far apart; one `World::step`.
-//! - `bare/N`: the same world and the same bodies (colliders, mass, CCD, groups), no flight model:
-//!   each body gets as many impulses at points as a trainer's tick applies, then the same rapier
-//!   step.
+//! - `flight_lean/N`: the same with [`FarColliders::Disable`], as `pfc.Sim` and `pfc.Fleet` run:
+//!   the aircraft's colliders are off while they are far from the ground.
+//! - `bare/N`: the same world and the same bodies (colliders, mass, groups), no flight model:
+//!   each body gets as many impulses at points as a trainer's tick applies, then a rapier step
+//!   with what an aircraft in flight gets (one solver substep, no CCD pass: nothing is near).
 
 use std::hint::black_box;
 use std::sync::Arc;
@@ -18,7 +20,7 @@ use pfc::rapier::rapier3d::prelude::{
     RigidBodyBuilder, RigidBodyHandle, Vector,
 };
 use pfc::rapier::world::AIRCRAFT_GROUP;
-use pfc::rapier::{World, presets};
+use pfc::rapier::{FarColliders, World, WorldConfig, presets};
 
 const SPACING_M: Real = 400.0;
 const ALTITUDE_M: Real = 1500.0;
@@ -30,8 +32,11 @@ fn grid(i: usize, n: usize) -> Vec3 {
     Vec3::new(x as Real * SPACING_M, ALTITUDE_M, z as Real * SPACING_M)
 }
 
-fn flight_world(n: usize) -> World {
-    let mut w = World::default();
+fn flight_world(n: usize, far_colliders: FarColliders) -> World {
+    let mut w = World::new(WorldConfig {
+        far_colliders,
+        ..Default::default()
+    });
     let trainer = Arc::new(presets::trainer());
     for i in 0..n {
         w.spawn_trimmed(trainer.clone(), grid(i, n), 0.0, CRUISE_MS)
@@ -44,6 +49,8 @@ fn flight_world(n: usize) -> World {
 
 fn bare_world(n: usize) -> (World, Vec<RigidBodyHandle>, usize) {
     let mut w = World::default();
+    // What a world of aircraft plans for aircraft in flight.
+    w.integration_parameters.num_solver_iterations = 1;
     let trainer = presets::trainer();
     let def = trainer.def();
     let impulses = trainer.panels().len() + 1 + trainer.engine_count();
@@ -109,13 +116,18 @@ fn bench(c: &mut Criterion) {
     let mut g = c.benchmark_group("step");
     for n in [1usize, 64, 1024] {
         g.throughput(Throughput::Elements(n as u64));
-        let mut w = flight_world(n);
-        g.bench_with_input(BenchmarkId::new("flight", n), &n, |b, _| {
-            b.iter(|| {
-                w.step();
-                black_box(w.steps());
-            })
-        });
+        for (name, far) in [
+            ("flight", FarColliders::Keep),
+            ("flight_lean", FarColliders::Disable),
+        ] {
+            let mut w = flight_world(n, far);
+            g.bench_with_input(BenchmarkId::new(name, n), &n, |b, _| {
+                b.iter(|| {
+                    w.step();
+                    black_box(w.steps());
+                })
+            });
+        }
         let (mut bw, handles, impulses) = bare_world(n);
         let dt = bw.dt();
         g.bench_with_input(BenchmarkId::new("bare", n), &n, |b, _| {

@@ -4,7 +4,12 @@
 //! Under `valgrind --tool=callgrind --collect-atstart=no --toggle-collect='*run_steps*'` the
 //! instruction counts compare the two without timing noise.
 //!
-//! Environment knobs for experiments: `PFC_CCD=0` (`WorldConfig::ccd` off), `PFC_ITERS`,
+//! The bare bodies get what the world plans for aircraft in flight: one solver substep, no CCD
+//! pass.
+//!
+//! Environment knobs for experiments: `PFC_CCD=0` (`WorldConfig::ccd` off), `PFC_FAR_OFF=1`
+//! (`FarColliders::Disable`, as `pfc.Sim` and `pfc.Fleet` run), `PFC_NO_COLLIDERS=1` (every
+//! aircraft collider disabled), `PFC_BVH_NONE=1` (no incremental BVH optimisation), `PFC_ITERS`,
 //! `PFC_STAB` and `PFC_CCD_SUBSTEPS` (rapier's `num_solver_iterations`,
 //! `num_internal_stabilization_iterations` and `max_ccd_substeps`).
 use std::sync::Arc;
@@ -71,6 +76,10 @@ fn main() {
         Group::ALL.difference(AIRCRAFT_GROUP),
         InteractionTestMode::And,
     );
+    if mode == "bare" && env("PFC_ITERS").is_none() {
+        // What a world of aircraft plans for aircraft in flight.
+        w.integration_parameters.num_solver_iterations = 1;
+    }
     for i in 0..n {
         let p = grid(i, n);
         if mode == "bare" {
