@@ -4,8 +4,9 @@
 //! [`WORLDS_PER_THREAD`] chunks per thread and at most [`MAX_AIRCRAFT_PER_WORLD`] aircraft each; `step` releases the interpreter and steps the worlds on
 //! rayon's threads (the global pool, or a pool of its own with `threads=`). Aircraft never collide with each other (a
 //! pfc-rapier rule), so an aircraft flies exactly as it would alone: aircraft `i` of
-//! `Fleet(seed=s)` is bit-identical to the single aircraft of `Sim(seed=s + i)` started in the same
-//! state (see [`crate::flight`] for the gust seeds).
+//! `Fleet(seed=s)` in flight is bit-identical to the single aircraft of `Sim(seed=s + i)` started in
+//! the same state (see [`crate::flight`] for the gust seeds; on the ground rapier's contact solver
+//! also depends on the other aircraft of the world, so there they agree to within rounding).
 //!
 //! Arrays (all float32, preallocated once, filled in place by every call, never copied):
 //!

@@ -787,11 +787,13 @@ impl World {
     /// Run every aircraft's flight model for a substep of `h` seconds, and plan the rapier step
     /// that follows.
     ///
-    /// rapier solves contacts in `num_solver_iterations` substeps (4 by default); a body without
-    /// contacts gains nothing from them but a different rounding. When the world holds nothing but
-    /// aircraft bodies, the rapier step is planned with one substep, and each aircraft that can
-    /// reach the scene gets the others back as rapier's `additional_solver_iterations`; an aircraft
-    /// in contact is then solved exactly as before, one in flight in one substep.
+    /// rapier solves every body in `num_solver_iterations` substeps (4 by default), for stiff
+    /// contacts. A body without contacts gains nothing from them: its velocity ends the step the
+    /// same, and in one substep its position takes gravity over the whole step, as it takes the
+    /// flight model's impulses (in four, a trimmed aircraft climbed about 3 cm/s). When the world
+    /// holds nothing but aircraft bodies, the rapier step is planned with one substep, and each
+    /// aircraft that can reach the scene gets the others back as rapier's
+    /// `additional_solver_iterations`: an aircraft on the ground is solved exactly as before.
     fn apply_flight_models(&mut self, h: Real) -> Plan {
         let mut scene = std::mem::take(&mut self.scene_buffer);
         let moving_scene = scene_colliders(&self.bodies, &self.colliders, &mut scene);
