@@ -205,4 +205,4 @@ fn golden_digest_after_ten_thousand_steps() {
 }
 
 #[cfg(feature = "enhanced-determinism")]
-const GOLDEN_DIGEST: u64 = 0x8b35_cb22_48a6_96ad;
+const GOLDEN_DIGEST: u64 = 0x1df7_c291_1e8f_4548;

@@ -9,13 +9,11 @@
 //!    position or orientation also restores the last good pose. A spike above 600 m/s or 40 rad/s is
 //!    clamped and written back.
 //! 3. **Wind**: the core samples the weather source (2 Hz) and adds gusts.
-//! 4. **Surfaces**: each panel's impulse `F·dt` (N·s) at the panel's world position, so a tail
-//!    pitches and a wingtip rolls.
+//! 4. **Surfaces**: each panel's impulse `F·dt` (N·s) with `apply_impulse_at_point` at the panel's
+//!    world position, so a tail pitches and a wingtip rolls.
 //! 5. **Fuselage drag** at the centre of mass and **thrust** at each engine's mount (the centre of
-//!    mass where none is given), and the Khan & Nahon pitching couples. All of it reaches the body
-//!    in one `apply_impulse` and one `apply_torque_impulse`: the sum of the impulses, and the sum
-//!    of their moments `(point − centre of mass) × impulse` (what `apply_impulse_at_point` computes
-//!    for one) plus the couples.
+//!    mass where none is given), also with `apply_impulse_at_point`; then the Khan & Nahon pitching
+//!    couples with `apply_torque_impulse`.
 //! 6. **Angular damping**: the body's angular velocity is multiplied by the core's damping factor.
 //! 7. **Signals** are published in [`FlightBody::signals`].
 //!
@@ -145,24 +143,20 @@ impl FlightBody {
             body.set_angvel(convert::to_rapier_vec(w), true);
         }
         self.last_good_pose = Some(*body.position());
-        // 3. The wind was sampled by the core. 4. and 5. Impulses at their points: what
-        // `apply_impulse_at_point` would do for each (the impulse, and its moment about the centre
-        // of mass), summed and applied once, with the Khan & Nahon couples (exact zeros, e.g. a
-        // panel below 0.1 m/s or an engine at idle, are skipped).
-        let com = body.center_of_mass();
-        let (mut impulse, mut torque) = (Vector::ZERO, Vector::ZERO);
+        // 3. The wind was sampled by the core. 4. and 5. Impulses at their points (exact zeros, e.g.
+        // a panel below 0.1 m/s or an engine at idle, are skipped).
         for imp in &out.impulses {
             if imp.impulse != Vec3::zeros() {
-                let j = convert::to_rapier_vec(imp.impulse);
-                impulse += j;
-                torque += (convert::to_rapier_vec(imp.point) - com).cross(j);
+                body.apply_impulse_at_point(
+                    convert::to_rapier_vec(imp.impulse),
+                    convert::to_rapier_vec(imp.point),
+                    true,
+                );
             }
         }
         if out.torque_impulse != Vec3::zeros() {
-            torque += convert::to_rapier_vec(out.torque_impulse);
+            body.apply_torque_impulse(convert::to_rapier_vec(out.torque_impulse), true);
         }
-        body.apply_impulse(impulse, true);
-        body.apply_torque_impulse(torque, true);
         // 6. Angular damping.
         let k = out.damping_multiplier;
         if k != 1.0 {
