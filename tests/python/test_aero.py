@@ -1,4 +1,4 @@
-"""surface_coefficients: the core's aero::coefficients against REFERENCE section 2's numbers."""
+"""surface_coefficients: the core's aero::coefficients against docs/model.md §2's numbers."""
 
 from __future__ import annotations
 
@@ -9,7 +9,7 @@ import pytest
 
 import pfc
 
-#: REFERENCE section 2's default panel (chord 4.5 m, span 8 m, AR 8/4.5, E = 0).
+#: docs/model.md §2's default panel (chord 4.5 m, span 8 m, AR 8/4.5, E = 0).
 DEFAULT_PANEL = {"surfaces": [{"name": "plate"}]}
 
 
@@ -31,7 +31,7 @@ def test_both_models_over_the_full_circle() -> None:
         assert cl.dtype == np.float64
         assert np.all(np.isfinite(cl)) and np.all(cd >= 0.0)
     _, cd_kn, cm_kn = pfc.surface_coefficients(DEFAULT_PANEL, 0, [90.0], model="khan_nahon")
-    assert 1.0 < cd_kn[0] < 1.5  # a finite plate, REFERENCE section 9
+    assert 1.0 < cd_kn[0] < 1.5  # a finite plate, docs/model.md §9
     assert cm_kn[0] < 0.0
 
 

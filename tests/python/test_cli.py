@@ -72,7 +72,7 @@ def test_naca_data_ships_with_the_package() -> None:
     d = pfc.cli.naca0015()
     assert d["alpha_deg"][0] == 0.0 and d["alpha_deg"][-1] == 180.0
     i = list(d["alpha_deg"]).index(10.0)
-    assert d["cl"][i] == 0.8322 and d["cd"][i] == 0.0233  # REFERENCE section 9
+    assert d["cl"][i] == 0.8322 and d["cd"][i] == 0.0233  # docs/model.md §9
     from importlib import resources
 
     text = resources.files("pfc").joinpath("data/naca0015_re160k.csv").read_text()

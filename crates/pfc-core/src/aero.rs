@@ -40,9 +40,9 @@
 
 use crate::math::{self, PI, Real, Vec3};
 
-/// Below this airspeed at the panel a surface makes no force, m/s (REFERENCE §2.1 step 1).
+/// Below this airspeed at the panel a surface makes no force, m/s (docs/model.md §2.1 step 1).
 pub const MIN_SURFACE_AIRSPEED: Real = 0.1;
-/// Control deflection limit applied to every surface, rad (±45°, REFERENCE §2.1 step 4).
+/// Control deflection limit applied to every surface, rad (±45°, docs/model.md §2.1 step 4).
 pub const MAX_DEFLECTION: Real = 45.0 * math::DEG_TO_RAD;
 /// Width of the spec model's post-stall blend into the flat plate, rad (15°).
 pub const SPEC_STALL_BLEND: Real = 15.0 * math::DEG_TO_RAD;
@@ -62,10 +62,10 @@ const LIFT_DIRECTION_EPS: Real = 1.0e-6;
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 #[cfg_attr(feature = "serde", serde(rename_all = "snake_case"))]
 pub enum LiftModel {
-    /// The original add-on's model (REFERENCE §2.1). The default.
+    /// The original add-on's model (docs/model.md §2.1). The default.
     #[default]
     Spec,
-    /// Khan & Nahon 2015 (REFERENCE §2.2).
+    /// Khan & Nahon 2015 (docs/model.md §2.2).
     KhanNahon,
 }
 
@@ -102,7 +102,7 @@ pub struct AeroParams {
 }
 
 impl AeroParams {
-    /// REFERENCE §2's default panel (chord 4.5 m, span 8 m, a = 5.5 /rad, ...) with the given model.
+    /// docs/model.md §2's default panel (chord 4.5 m, span 8 m, a = 5.5 /rad, ...) with the given model.
     pub fn reference(model: LiftModel) -> Self {
         let (chord, span) = (4.5, 8.0);
         Self {
@@ -264,7 +264,7 @@ pub(crate) fn coefficients_with(
     }
 }
 
-/// REFERENCE §2.1, steps 4 to 6. The sine and cosine of α_eff = α + δ·E come from those of α and of
+/// docs/model.md §2.1, steps 4 to 6. The sine and cosine of α_eff = α + δ·E come from those of α and of
 /// δ·E (|δ·E| ≤ 45°, where [`math::sin_cos_reduced`] needs no argument reduction) by angle addition.
 #[inline]
 fn spec_coefficients(p: &AeroParams, k: &AeroConstants, alpha: Angle, delta: Real) -> Coefficients {
@@ -402,7 +402,7 @@ struct KnSetup {
     cd90: Real,
 }
 
-/// REFERENCE §2.2's flap model at deflection `delta`. With ΔCl = a·τ·η·δ, the shifts
+/// docs/model.md §2.2's flap model at deflection `delta`. With ΔCl = a·τ·η·δ, the shifts
 /// α0' = α0 − ΔCl/a and αs±' = α0' + Clmax±/a simplify to α0 − τηδ and αs± − (1 − f)·τηδ: no
 /// division.
 #[inline]
@@ -470,7 +470,7 @@ fn blend(a: Coefficients, b: Coefficients, t: Real) -> Coefficients {
     }
 }
 
-/// REFERENCE §2.2.
+/// docs/model.md §2.2.
 #[inline]
 fn khan_nahon_coefficients(
     p: &AeroParams,
@@ -557,7 +557,7 @@ pub struct SurfaceForce {
 /// ```
 /// use pfc_core::aero::{AeroParams, LiftModel, SurfaceFrame, surface_force};
 /// use pfc_core::math::{Vec3, rad};
-/// // REFERENCE's default panel flying forward at 50 m/s and 5° angle of attack.
+/// // The default panel of docs/model.md §2 flying forward at 50 m/s and 5° angle of attack.
 /// let p = AeroParams::reference(LiftModel::Spec);
 /// let a = rad(5.0);
 /// let v = Vec3::new(0.0, -a.sin(), -a.cos()) * 50.0;

@@ -172,7 +172,7 @@ impl Default for ColliderDef {
     }
 }
 
-/// Everything that describes one aircraft type. `Default` gives REFERENCE's defaults and no
+/// Everything that describes one aircraft type. `Default` gives the defaults of docs/model.md and no
 /// surfaces.
 #[derive(Clone, Debug, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]

@@ -14,7 +14,7 @@
 
 use crate::math::{self, Real};
 
-/// Floor of the linear model's density, kg/m³ (REFERENCE §5).
+/// Floor of the linear model's density, kg/m³ (docs/model.md §5).
 pub const MIN_DENSITY: Real = 0.1;
 /// ISA sea-level temperature, K.
 pub const ISA_T0: Real = 288.15;

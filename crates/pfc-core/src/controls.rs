@@ -119,7 +119,7 @@ pub fn deflection(
     math::clamp(d, -MAX_DEFLECTION, MAX_DEFLECTION)
 }
 
-/// Flap ramp: the add-on variant's flap controller (REFERENCE §3).
+/// Flap ramp: the add-on variant's flap controller (docs/model.md §3).
 #[derive(Clone, Copy, Debug, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 #[cfg_attr(feature = "serde", serde(default, deny_unknown_fields))]
@@ -166,7 +166,7 @@ pub fn approach(current: Real, target: Real, max_step: Real) -> Real {
     }
 }
 
-/// Slew-limiting input shaper: the add-on's input controller (REFERENCE §3).
+/// Slew-limiting input shaper: the add-on's input controller (docs/model.md §3).
 ///
 /// Each input moves toward its command at most at its rate (units of the input per second), and the
 /// pitch command is first multiplied by `pitch_scale`.

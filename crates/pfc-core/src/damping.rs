@@ -1,6 +1,6 @@
 //! Speed-scaled angular damping and fuselage drag.
 //!
-//! # Angular damping (REFERENCE §5)
+//! # Angular damping (docs/model.md §5)
 //!
 //! Real aerodynamic rate damping grows with airspeed. A constant damper would kill control authority
 //! when slow and be too weak when fast, so the core's stability aid scales with speed:

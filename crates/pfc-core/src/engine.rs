@@ -1,6 +1,6 @@
 //! Engines: RPM spool and thrust.
 //!
-//! # The model (REFERENCE §4)
+//! # The model (docs/model.md §4)
 //!
 //! The engine is always on. Each engine's RPM starts at 0 and moves linearly toward the governed RPM
 //!
@@ -27,7 +27,7 @@
 
 use crate::math::{self, Real};
 
-/// A thrust fraction at or below this is no thrust (REFERENCE §4).
+/// A thrust fraction at or below this is no thrust (docs/model.md §4).
 pub const MIN_THRUST_FRACTION: Real = 0.001;
 /// Most engines one aircraft may have (the failure mask is a `u32`).
 pub const MAX_ENGINES: usize = 32;

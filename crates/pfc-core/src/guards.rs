@@ -2,7 +2,7 @@
 //!
 //! A game-master teleport or a solver penetration spike can hand the rigid body a non-finite or
 //! enormous velocity in one frame. Left in the body, it overflows the solver on the next step. So,
-//! every tick, before anything else (REFERENCE §7):
+//! every tick, before anything else (docs/model.md §7):
 //!
 //! 1. A non-finite linear velocity, a speed above [`RESET_SPEED`] (|v|² > 10¹²), or a non-finite
 //!    angular velocity, position or orientation **resets** linear and angular velocity to zero, and

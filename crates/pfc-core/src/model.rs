@@ -53,7 +53,7 @@ type Mat3 = nalgebra::Matrix3<Real>;
 use crate::signals::{Signals, safe_num};
 use crate::wind::{WeatherSource, WindState};
 
-/// Below this airspeed no aerodynamic force is computed, m/s (REFERENCE §5).
+/// Below this airspeed no aerodynamic force is computed, m/s (docs/model.md §5).
 pub const MIN_AERO_AIRSPEED: Real = 1.0;
 /// Standard gravity used by the gLoad signal and by the worlds pfc builds, m/s².
 pub const GRAVITY: Real = 9.81;
@@ -259,7 +259,7 @@ impl Output {
     }
 
     /// The extent of panel `i` at the last tick's pose, world frame, m: the quad centre ± chord/2 ±
-    /// span/2, in outline order (REFERENCE §2.3). `aircraft` must be the one this output belongs to.
+    /// span/2, in outline order (docs/model.md §2.3). `aircraft` must be the one this output belongs to.
     ///
     /// ```
     /// use pfc_core::aircraft::{AircraftDef, SurfaceDef};

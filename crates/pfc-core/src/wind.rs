@@ -1,6 +1,6 @@
 //! Wind: a steady wind from a weather source, a boundary-layer gradient, and gusts.
 //!
-//! # The model (REFERENCE §6)
+//! # The model (docs/model.md §6)
 //!
 //! Aerodynamic forces act on the airspeed, the ground velocity minus the wind. A crosswind therefore
 //! makes sideslip and weathervaning, and a headwind separates airspeed from groundspeed.

@@ -1,4 +1,4 @@
-//! The Khan & Nahon 2015 lift model (REFERENCE §2.2): slope correction, flap effectiveness, deep
+//! The Khan & Nahon 2015 lift model (docs/model.md §2.2): slope correction, flap effectiveness, deep
 //! stall, continuity (including α exactly at the stall angle) and the pitching moment's sign.
 
 mod common;
@@ -65,7 +65,7 @@ fn drag_at_90_degrees_matches_the_finite_plate_closed_form() {
 
 #[test]
 fn deep_stall_normal_force_within_15_percent_of_flat_plates() {
-    // REFERENCE §9: a finite flat plate at 90° has Cn ≈ 1.17 (AR ≤ 2), 1.2 (AR 5), 1.3 (AR 10),
+    // docs/model.md §9: a finite flat plate at 90° has Cn ≈ 1.17 (AR ≤ 2), 1.2 (AR 5), 1.3 (AR 10),
     // 1.5 (AR 20).
     for (ar, plate) in [(2.0, 1.17), (5.0, 1.2), (10.0, 1.3), (20.0, 1.5)] {
         let a = rad(90.0);
@@ -108,7 +108,7 @@ fn flap_lift_increment_by_hand() {
     assert_close(d_cl, 0.308_834, 1e-5, "ΔCl by hand");
 }
 
-/// The stall angles and transition widths of a surface at deflection `delta`, from REFERENCE §2.2.
+/// The stall angles and transition widths of a surface at deflection `delta`, from docs/model.md §2.2.
 fn stall_geometry(p: &AeroParams, delta: Real) -> [(Real, Real); 2] {
     let a = kn_corrected_slope(p.lift_slope, p.aspect_ratio);
     let e = p.flap_fraction.clamp(0.0, 0.4);

@@ -1,4 +1,4 @@
-//! The spec lift model (REFERENCE §2.1): reference values, continuity, symmetry and the force
+//! The spec lift model (docs/model.md §2.1): reference values, continuity, symmetry and the force
 //! directions of `surface_force`, with the original add-on's defects as regression tests.
 
 mod common;

@@ -1,4 +1,4 @@
-//! Controls (REFERENCE §3): the sign of every axis, the limits, input cleaning, the flap ramp and
+//! Controls (docs/model.md §3): the sign of every axis, the limits, input cleaning, the flap ramp and
 //! the input shaper.
 
 mod common;

@@ -1,4 +1,4 @@
-//! Angular damping, fuselage drag (REFERENCE §5) and wind and gusts (§6).
+//! Angular damping, fuselage drag (docs/model.md §5) and wind and gusts (§6).
 
 mod common;
 

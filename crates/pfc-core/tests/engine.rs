@@ -1,4 +1,4 @@
-//! Engines (REFERENCE §4): the spool rate, the worked numbers, health, destruction and failure.
+//! Engines (docs/model.md §4): the spool rate, the worked numbers, health, destruction and failure.
 
 mod common;
 

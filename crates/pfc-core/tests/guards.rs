@@ -1,4 +1,4 @@
-//! Robustness guards (REFERENCE §7): resets, clamps and the add-on's NaN-angular-velocity defect.
+//! Robustness guards (docs/model.md §7): resets, clamps and the add-on's NaN-angular-velocity defect.
 
 mod common;
 

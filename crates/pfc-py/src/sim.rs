@@ -400,7 +400,7 @@ impl Sim {
         self.run_steps(py, n)
     }
 
-    /// The instrument signals of one aircraft (REFERENCE §8 names; units in `signal_units`).
+    /// The instrument signals of one aircraft (docs/model.md §8 names; units in `signal_units`).
     #[pyo3(signature = (aircraft=0))]
     fn get_signals<'py>(&self, py: Python<'py>, aircraft: i64) -> PyResult<Bound<'py, PyDict>> {
         let id = self.id(aircraft)?;

@@ -3,7 +3,7 @@
 //!
 //! Vectors are m/s in the world frame and point where the air moves (a wind *from* the west is
 //! `(+speed, 0, 0)`); `pfc.wind_from(speed, from_deg)` builds one from a meteorological direction.
-//! The source is read every 0.5 s of simulated time (REFERENCE §6), with `position` a float64 array
+//! The source is read every 0.5 s of simulated time (docs/model.md §6), with `position` a float64 array
 //! of shape (3,), m, and `time` the simulation time, s. An exception raised by the callable stops
 //! the step and propagates out of `step()` unchanged; a return value that is not 3 finite floats
 //! raises `WindError`.
