@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Prove that pfc-core builds, links and runs without std (STACK.md §2).
+# Prove that pfc-core builds, links and runs without std.
 #
 # 1. Host staticlib: crates/nostd-check is a #![no_std] staticlib with its own panic handler and
 #    allocator that validates an aircraft and runs one tick. It needs no extra target, so it always
