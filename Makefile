@@ -12,7 +12,7 @@ CARGO ?= cargo
 PY_TARGET := $(CURDIR)/target/py
 export CARGO_TERM_COLOR := never
 
-.PHONY: demo test lint fmt-check clippy doc test-rust test-determinism test-nostd test-python \
+.PHONY: demo test lint check-imports fmt-check clippy doc test-rust test-determinism test-nostd test-python \
 	venv install-cli install-dev bench bench-python pictures clean
 
 ## demo: set everything up and fly the default aircraft (the trainer): takeoff, climb, 180° turn.
@@ -23,7 +23,13 @@ demo: install-cli
 test: lint test-rust test-determinism test-nostd test-python
 	@echo "make test: all checks passed"
 
-lint: fmt-check clippy doc
+lint: check-imports fmt-check clippy doc
+
+## check-imports: no import cycle between the modules of any crate (ARCHITECTURE.md); the checker's
+## own self-test first.
+check-imports:
+	$(PYTHON) scripts/check_imports.py --self-test
+	$(PYTHON) scripts/check_imports.py
 
 fmt-check:
 	$(CARGO) fmt --all -- --check
