@@ -16,10 +16,9 @@ use std::sync::Arc;
 
 use pfc_core::math::Vec3;
 use pfc_rapier::rapier3d::prelude::{
-    ColliderBuilder, Group, InteractionGroups, InteractionTestMode, MassProperties,
-    RigidBodyBuilder, RigidBodyHandle, Vector,
+    ColliderBuilder, MassProperties, RigidBodyBuilder, RigidBodyHandle, Vector,
 };
-use pfc_rapier::world::AIRCRAFT_GROUP;
+use pfc_rapier::world::AIRCRAFT_GROUPS;
 use pfc_rapier::{World, presets};
 
 fn grid(i: usize, n: usize) -> Vec3 {
@@ -71,11 +70,7 @@ fn main() {
     let trainer = Arc::new(presets::trainer());
     let impulses = trainer.panels().len() + 1 + trainer.engine_count();
     let mut bare = Vec::new();
-    let groups = InteractionGroups::new(
-        AIRCRAFT_GROUP,
-        Group::ALL.difference(AIRCRAFT_GROUP),
-        InteractionTestMode::And,
-    );
+    let groups = AIRCRAFT_GROUPS;
     if mode == "bare" && env("PFC_ITERS").is_none() {
         // What a world of aircraft plans for aircraft in flight.
         w.integration_parameters.num_solver_iterations = 1;

@@ -7,7 +7,7 @@ use pfc_core::aircraft::DefinitionError;
 use pfc_core::math::Real;
 use pfc_core::signals::SignalError;
 
-use crate::world::AircraftId;
+use crate::id::AircraftId;
 
 /// Everything that can go wrong in pfc-rapier. Bindings map each variant to an exception.
 #[derive(Clone, Debug, PartialEq)]

@@ -65,6 +65,7 @@ pub mod body;
 pub mod convert;
 pub mod debug;
 pub mod error;
+mod id;
 pub mod pilot;
 pub mod presets;
 pub mod replica;

@@ -35,45 +35,129 @@ pub struct WorldSnapshot {
     synced_colliders: usize,
 }
 
-impl WorldSnapshot {
-    pub(crate) fn capture(w: &World) -> Self {
-        Self {
-            bodies: w.bodies.clone(),
-            colliders: w.colliders.clone(),
-            islands: w.islands.clone(),
-            broad_phase: w.broad_phase.clone(),
-            narrow_phase: w.narrow_phase.clone(),
-            impulse_joints: w.impulse_joints.clone(),
-            multibody_joints: w.multibody_joints.clone(),
-            soft_bodies: w.soft_bodies.clone(),
-            ccd_solver: w.ccd_solver.clone(),
-            integration_parameters: w.integration_parameters,
-            slots: w.slots.clone(),
-            time: w.time,
-            steps: w.steps,
-            accumulator: w.accumulator,
-            synced_colliders: w.synced_colliders,
+impl World {
+    /// Capture the exact state: rapier's sets, islands, broad and narrow phase, CCD, every flight
+    /// model, the time and the step count. The weather source is not included: a stateful source
+    /// must be restored by its owner.
+    pub fn snapshot(&self) -> WorldSnapshot {
+        // Every field is named, so that a new one does not compile until it is saved or said not to be.
+        let World {
+            bodies,
+            colliders,
+            islands,
+            broad_phase,
+            narrow_phase,
+            impulse_joints,
+            multibody_joints,
+            soft_bodies,
+            ccd_solver,
+            integration_parameters,
+            // Per-step workspace only: restore gives the world a fresh one.
+            pipeline: _,
+            // Fixed when the world is built: a snapshot restores into the world it came from.
+            config: _,
+            // Not clonable in general: a stateful source is restored by its owner.
+            weather: _,
+            slots,
+            time,
+            steps,
+            accumulator,
+            // Fixed when the world is built (the default ground's handle).
+            ground: _,
+            // Scratch buffers, refilled every step.
+            scene_buffer: _,
+            scene_aabbs: _,
+            synced_colliders,
+        } = self;
+        WorldSnapshot {
+            bodies: bodies.clone(),
+            colliders: colliders.clone(),
+            islands: islands.clone(),
+            broad_phase: broad_phase.clone(),
+            narrow_phase: narrow_phase.clone(),
+            impulse_joints: impulse_joints.clone(),
+            multibody_joints: multibody_joints.clone(),
+            soft_bodies: soft_bodies.clone(),
+            ccd_solver: ccd_solver.clone(),
+            integration_parameters: *integration_parameters,
+            slots: slots.clone(),
+            time: *time,
+            steps: *steps,
+            accumulator: *accumulator,
+            synced_colliders: *synced_colliders,
         }
     }
 
-    pub(crate) fn apply(&self, w: &mut World) {
-        w.bodies = self.bodies.clone();
-        w.colliders = self.colliders.clone();
-        w.islands = self.islands.clone();
-        w.broad_phase = self.broad_phase.clone();
-        w.narrow_phase = self.narrow_phase.clone();
-        w.impulse_joints = self.impulse_joints.clone();
-        w.multibody_joints = self.multibody_joints.clone();
-        w.soft_bodies = self.soft_bodies.clone();
-        w.ccd_solver = self.ccd_solver.clone();
-        w.integration_parameters = self.integration_parameters;
-        w.slots = self.slots.clone();
-        w.time = self.time;
-        w.steps = self.steps;
-        w.accumulator = self.accumulator;
-        w.synced_colliders = self.synced_colliders;
+    /// Return to a [`WorldSnapshot`] of this world: the run continues bit-identically.
+    pub fn restore(&mut self, snapshot: &WorldSnapshot) {
+        let WorldSnapshot {
+            bodies,
+            colliders,
+            islands,
+            broad_phase,
+            narrow_phase,
+            impulse_joints,
+            multibody_joints,
+            soft_bodies,
+            ccd_solver,
+            integration_parameters,
+            slots,
+            time,
+            steps,
+            accumulator,
+            synced_colliders,
+        } = snapshot;
+        // Every field is named, so that a new one does not compile until it is restored or said
+        // not to be.
+        let World {
+            bodies: w_bodies,
+            colliders: w_colliders,
+            islands: w_islands,
+            broad_phase: w_broad_phase,
+            narrow_phase: w_narrow_phase,
+            impulse_joints: w_impulse_joints,
+            multibody_joints: w_multibody_joints,
+            soft_bodies: w_soft_bodies,
+            ccd_solver: w_ccd_solver,
+            integration_parameters: w_integration_parameters,
+            pipeline: w_pipeline,
+            // Kept: fixed when the world is built.
+            config: _,
+            // Kept: a stateful source is restored by its owner.
+            weather: _,
+            slots: w_slots,
+            time: w_time,
+            steps: w_steps,
+            accumulator: w_accumulator,
+            // Kept: fixed when the world is built.
+            ground: _,
+            // Kept: scratch buffers, refilled every step.
+            scene_buffer: _,
+            scene_aabbs: _,
+            synced_colliders: w_synced_colliders,
+        } = self;
+        // Whole new values, as cloned (not `clone_from`, which could keep a map's old layout).
+        *w_bodies = bodies.clone();
+        *w_colliders = colliders.clone();
+        *w_islands = islands.clone();
+        *w_broad_phase = broad_phase.clone();
+        *w_narrow_phase = narrow_phase.clone();
+        *w_impulse_joints = impulse_joints.clone();
+        *w_multibody_joints = multibody_joints.clone();
+        *w_soft_bodies = soft_bodies.clone();
+        *w_ccd_solver = ccd_solver.clone();
+        *w_integration_parameters = *integration_parameters;
+        // Per-step workspace only: a fresh one.
+        *w_pipeline = PhysicsPipeline::new();
+        *w_slots = slots.clone();
+        *w_time = *time;
+        *w_steps = *steps;
+        *w_accumulator = *accumulator;
+        *w_synced_colliders = *synced_colliders;
     }
+}
 
+impl WorldSnapshot {
     /// Simulation time of the snapshot, s.
     pub fn time(&self) -> f64 {
         self.time

@@ -1,0 +1,112 @@
+//! The AGL rays: straight down from each aircraft into the scene colliders, ignoring every
+//! aircraft ([`World::height_above_ground`]).
+
+use pfc_core::math::{self, Real, Vec3};
+use rapier3d::prelude::*;
+
+use super::config::{AIRCRAFT_GROUPS, MAX_AGL_M};
+use super::state::World;
+use crate::convert;
+
+impl World {
+    /// Height above the scene straight below a world point, m, ignoring every aircraft; up to
+    /// [`MAX_AGL_M`].
+    pub fn height_above_ground(&self, point: Vec3) -> Real {
+        let mut scene = Vec::new();
+        scene_colliders(&self.bodies, &self.colliders, &mut scene);
+        cast_agl(
+            &self.broad_phase,
+            &self.narrow_phase,
+            &self.bodies,
+            &self.colliders,
+            &scene,
+            self.use_bvh(scene.len()),
+            None,
+            point,
+        )
+    }
+
+    /// Whether AGL rays may walk the broad phase: it knows every collider, and the scene is big.
+    pub(super) fn use_bvh(&self, scene_len: usize) -> bool {
+        self.synced_colliders == self.colliders.len() && scene_len > AGL_BRUTE_FORCE_MAX_COLLIDERS
+    }
+}
+
+/// Scenes with at most this many colliders are ray-cast collider by collider, which is faster than
+/// walking a broad phase full of aircraft colliders and gives the same answer.
+pub const AGL_BRUTE_FORCE_MAX_COLLIDERS: usize = 32;
+
+/// The query filter of the AGL rays: everything but the aircraft group (and the excluded body).
+pub(super) fn agl_filter(exclude: Option<RigidBodyHandle>) -> QueryFilter<'static> {
+    QueryFilter {
+        groups: Some(AIRCRAFT_GROUPS),
+        exclude_rigid_body: exclude,
+        ..Default::default()
+    }
+}
+
+/// Fill `out` with the enabled scene colliders: those an AGL ray may hit. Returns whether any of
+/// them is attached to a dynamic or kinematic body.
+pub(super) fn scene_colliders(
+    bodies: &RigidBodySet,
+    colliders: &ColliderSet,
+    out: &mut Vec<ColliderHandle>,
+) -> bool {
+    out.clear();
+    let filter = agl_filter(None);
+    let mut moving = false;
+    out.extend(
+        colliders
+            .iter_enabled()
+            .filter(|(h, c)| filter.test(bodies, *h, c))
+            .map(|(h, c)| {
+                moving |= c
+                    .parent()
+                    .and_then(|p| bodies.get(p))
+                    .is_some_and(|b| !b.is_fixed());
+                h
+            }),
+    );
+    moving
+}
+
+/// The AGL ray: straight down from `from`, up to [`MAX_AGL_M`], into the scene colliders only.
+///
+/// `scene` lists the scene colliders ([`scene_colliders`]). With `use_bvh` the ray walks the broad
+/// phase; otherwise it tests the listed colliders one by one: that is the only correct way when
+/// colliders were added since the last rapier step (the broad phase does not know them yet), and
+/// the faster one for a small scene.
+#[allow(clippy::too_many_arguments)]
+pub(super) fn cast_agl(
+    broad_phase: &BroadPhaseBvh,
+    narrow_phase: &NarrowPhase,
+    bodies: &RigidBodySet,
+    colliders: &ColliderSet,
+    scene: &[ColliderHandle],
+    use_bvh: bool,
+    exclude: Option<RigidBodyHandle>,
+    from: Vec3,
+) -> Real {
+    if !math::is_finite_vec(&from) {
+        return MAX_AGL_M;
+    }
+    let ray = Ray::new(convert::to_rapier_vec(from), Vector::new(0.0, -1.0, 0.0));
+    if !use_bvh {
+        return scene
+            .iter()
+            .filter_map(|h| colliders.get(*h))
+            .filter(|c| exclude.is_none() || c.parent() != exclude)
+            .filter_map(|c| c.shape().cast_ray(c.position(), &ray, MAX_AGL_M, true))
+            .fold(MAX_AGL_M, Real::min);
+    }
+    let qp = broad_phase.as_query_pipeline(
+        narrow_phase.query_dispatcher(),
+        bodies,
+        colliders,
+        agl_filter(exclude),
+    );
+    match qp.cast_ray(&ray, MAX_AGL_M, true) {
+        Some((_, toi)) => toi,
+        None => MAX_AGL_M,
+    }
+}

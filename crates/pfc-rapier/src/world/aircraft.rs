@@ -1,0 +1,328 @@
+//! Adding, removing and re-placing aircraft: [`World::spawn`] and its variants,
+//! [`World::respawn`], [`World::retrim`], [`World::teleport`] and [`World::refresh_signals`].
+
+use std::sync::Arc;
+
+use pfc_core::aircraft::{Aircraft, ColliderKind};
+use pfc_core::math::{Real, Vec3};
+use pfc_core::model::{self, BodyState, Environment, Output, State};
+use pfc_core::wind::ConstantWind;
+use rapier3d::prelude::*;
+
+use super::config::{AIRCRAFT_GROUPS, Role};
+use super::spawn::{AircraftPose, Spawn, attitude, default_gust_seed, heading_deg};
+use super::state::{Slot, World};
+use crate::body::FlightBody;
+use crate::convert;
+use crate::error::Error;
+use crate::id::AircraftId;
+use crate::replica::Replica;
+use crate::trim::{self, Trim};
+
+impl World {
+    /// Add an aircraft at `pose` moving at `velocity` (m/s, world frame), engines at rest, default
+    /// gust seed.
+    pub fn add_aircraft(
+        &mut self,
+        aircraft: impl Into<Arc<Aircraft>>,
+        pose: AircraftPose,
+        velocity: Vec3,
+    ) -> AircraftId {
+        self.spawn(aircraft, &Spawn::new(pose).velocity(velocity))
+    }
+
+    /// Add an aircraft with every option of [`Spawn`].
+    pub fn spawn(&mut self, aircraft: impl Into<Arc<Aircraft>>, spawn: &Spawn) -> AircraftId {
+        let aircraft: Arc<Aircraft> = aircraft.into();
+        let def = aircraft.def();
+        let mass = MassProperties::new(
+            convert::array_to_rapier(def.center_of_mass),
+            def.mass,
+            convert::array_to_rapier(def.inertia),
+        );
+        let builder = match self.config.role {
+            Role::Authority => RigidBodyBuilder::dynamic(),
+            Role::Replica => RigidBodyBuilder::kinematic_position_based(),
+        };
+        let body = builder
+            .pose(convert::to_rapier_pose(
+                spawn.pose.position,
+                spawn.pose.orientation,
+            ))
+            .linvel(convert::to_rapier_vec(spawn.velocity))
+            .angvel(convert::to_rapier_vec(spawn.angular_velocity))
+            .additional_mass_properties(mass)
+            .can_sleep(false)
+            // Bullet CCD is switched on by `step` when the scene has moving bodies.
+            .ccd_enabled(false)
+            .build();
+        let handle = self.bodies.insert(body);
+        let mut colliders = Vec::with_capacity(def.colliders.len());
+        for c in &def.colliders {
+            let shape = match c.kind {
+                ColliderKind::Cuboid => {
+                    let [x, y, z] = c.half_extents;
+                    ColliderBuilder::cuboid(x, y, z)
+                }
+                ColliderKind::Ball => ColliderBuilder::ball(c.radius),
+                ColliderKind::Capsule => ColliderBuilder::capsule_z(c.half_height, c.radius),
+            };
+            let offset = convert::array_to_rapier(c.position);
+            let collider = shape
+                .translation(offset)
+                .mass_properties(massless_at(offset))
+                .friction(c.friction)
+                .friction_combine_rule(CoefficientCombineRule::Min)
+                .restitution(c.restitution)
+                .restitution_combine_rule(CoefficientCombineRule::Min)
+                .collision_groups(AIRCRAFT_GROUPS)
+                .solver_groups(AIRCRAFT_GROUPS)
+                .build();
+            colliders.push(
+                self.colliders
+                    .insert_with_parent(collider, handle, &mut self.bodies),
+            );
+        }
+        self.bodies[handle].recompute_mass_properties_from_colliders(&self.colliders);
+        let index = self.slots.len() as u32;
+        let (flight, replica) = self.start_flight(handle, aircraft.clone(), spawn, index);
+        self.slots.push(Some(Slot {
+            flight,
+            colliders,
+            agl: spawn.pose.position.y,
+            replica,
+            radius: collider_radius(&aircraft),
+            colliders_on: true,
+            near: true,
+        }));
+        AircraftId(index)
+    }
+
+    /// The flight model (and, on a replica, the replicated signals) of aircraft `index` as it
+    /// starts from `spawn`: gust seed, inputs and engine RPM of the spawn, everything else at rest.
+    /// [`World::spawn`] and [`World::respawn`] share it, so a respawned aircraft starts exactly as
+    /// a spawned one.
+    fn start_flight(
+        &self,
+        handle: RigidBodyHandle,
+        aircraft: Arc<Aircraft>,
+        spawn: &Spawn,
+        index: u32,
+    ) -> (FlightBody, Option<Replica>) {
+        let seed = spawn
+            .gust_seed
+            .unwrap_or_else(|| default_gust_seed(self.config.seed, index));
+        let replica = (self.config.role == Role::Replica).then(|| Replica::new(&aircraft));
+        let mut flight = FlightBody::with_gust_seed(handle, aircraft, seed);
+        flight.inputs = spawn.inputs;
+        if let Some(rpm) = spawn.engine_rpm {
+            for e in flight.state_mut().engines.iter_mut() {
+                e.rpm = rpm;
+            }
+        }
+        (flight, replica)
+    }
+
+    /// Add an aircraft trimmed for steady level flight at `airspeed_ms` (calm air) at `position`,
+    /// flying toward `heading_deg`: pitch attitude, elevator, throttle and engine RPM from
+    /// [`trim::level`] at the altitude `position.y`.
+    pub fn spawn_trimmed(
+        &mut self,
+        aircraft: impl Into<Arc<Aircraft>>,
+        position: Vec3,
+        heading_deg: Real,
+        airspeed_ms: Real,
+    ) -> Result<(AircraftId, Trim), Error> {
+        let aircraft: Arc<Aircraft> = aircraft.into();
+        let t = trim::level(&aircraft, airspeed_ms, position.y)?;
+        let body = trimmed_body_state(position, heading_deg, &t);
+        let spawn = Spawn::new(AircraftPose::new(body.position, body.orientation))
+            .velocity(body.linear_velocity)
+            .controls(t.controls())
+            .engine_rpm(t.rpm);
+        Ok((self.spawn(aircraft, &spawn), t))
+    }
+
+    /// Put aircraft `id` back where `spawn` starts it, as [`World::spawn`] would have: the spawn's
+    /// pose and velocities, its inputs, a fresh flight model (engines at the spawn's RPM or at
+    /// rest, wind clocks at zero, the spawn's gust seed or the world's default one for this id,
+    /// signals zero until the next step). The body, its colliders and the id stay.
+    pub fn respawn(&mut self, id: AircraftId, spawn: &Spawn) -> Result<(), Error> {
+        self.set_body_state(
+            id,
+            &BodyState {
+                position: spawn.pose.position,
+                orientation: spawn.pose.orientation,
+                linear_velocity: spawn.velocity,
+                angular_velocity: spawn.angular_velocity,
+            },
+        )?;
+        let slot = self.slot(id)?;
+        let (handle, aircraft) = (slot.flight.handle(), slot.flight.aircraft().clone());
+        let (flight, replica) = self.start_flight(handle, aircraft, spawn, id.0);
+        let Some(slot) = self.slots.get_mut(id.0 as usize).and_then(Option::as_mut) else {
+            return Err(Error::UnknownAircraft(id));
+        };
+        slot.flight = flight;
+        slot.replica = replica;
+        slot.agl = spawn.pose.position.y;
+        slot.near = true;
+        if !slot.colliders_on {
+            slot.colliders_on = true;
+            for c in &slot.colliders {
+                if let Some(c) = self.colliders.get_mut(*c) {
+                    c.set_enabled(true);
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// Put aircraft `id` in the trimmed level flight `t` at the altitude `t.altitude_m`, over the
+    /// point where it is now and keeping its heading: wings level, the trim's pitch attitude, the
+    /// trim airspeed along the level heading, no rotation, the trim's controls (flaps up, the
+    /// other inputs kept), every engine at the trim RPM, the smoothed signals restarted and the
+    /// signals recomputed at once ([`World::refresh_signals`]).
+    pub fn retrim(&mut self, id: AircraftId, t: &Trim) -> Result<(), Error> {
+        let now = self.body_state(id)?;
+        let position = Vec3::new(now.position.x, t.altitude_m, now.position.z);
+        let body = trimmed_body_state(position, heading_deg(now.orientation), t);
+        self.set_body_state(id, &body)?;
+        let flight = self.flight_mut(id)?;
+        let controls = t.controls();
+        flight.inputs.controls = controls;
+        let state = flight.state_mut();
+        for e in state.engines.iter_mut() {
+            e.rpm = t.rpm;
+        }
+        state.applied = controls;
+        state.flap_angle_deg = 0.0;
+        restart_smoothing(state);
+        self.refresh_signals(id)
+    }
+
+    /// Teleport aircraft `id` to `state` (a game master's lift, a reset to a saved point): the
+    /// body state is replaced, the smoothed signals restart (so the jump shows as no spike in
+    /// `gLoad` or `altitudeAGL`) and the signals are recomputed for the new state at once
+    /// ([`World::refresh_signals`]). Engines, wind clocks and inputs are kept. Use
+    /// [`World::set_body_state`] to change the body alone.
+    pub fn teleport(&mut self, id: AircraftId, state: &BodyState) -> Result<(), Error> {
+        self.set_body_state(id, state)?;
+        restart_smoothing(self.flight_mut(id)?.state_mut());
+        self.refresh_signals(id)
+    }
+
+    /// Recompute aircraft `id`'s signals from its body state as it is now (after a teleport or a
+    /// trim), so that they do not show the state before the jump until the next step.
+    ///
+    /// A copy of the flight model runs one tick of the substep on the current body state; only its
+    /// signals are kept, so the body, the engines and the wind clocks are untouched. The weather
+    /// source is not read: the copy uses the last steady wind sampled, without gusts' new phase.
+    pub fn refresh_signals(&mut self, id: AircraftId) -> Result<(), Error> {
+        let body = self.body_state(id)?;
+        let agl = self.height_above_ground(body.position);
+        let dt = self.integration_parameters.dt;
+        let flight = self.flight(id)?;
+        let aircraft = flight.aircraft().clone();
+        let inputs = flight.inputs;
+        let mut state = flight.state().clone();
+        // Keep the last sampled steady wind: no weather sample in this tick.
+        state.wind.sampled = true;
+        state.wind.timer = Real::MAX;
+        let mut out = Output::new(&aircraft);
+        let mut calm = ConstantWind::calm();
+        let mut env = Environment {
+            weather: &mut calm,
+            agl,
+        };
+        model::step(
+            &aircraft, &mut state, &body, &inputs, &mut env, dt, &mut out,
+        );
+        self.flight_mut(id)?.state_mut().signals = state.signals;
+        Ok(())
+    }
+
+    /// Remove an aircraft, its body and its colliders. Its id is not reused.
+    pub fn remove_aircraft(&mut self, id: AircraftId) -> Result<(), Error> {
+        let slot = self
+            .slots
+            .get_mut(id.0 as usize)
+            .and_then(Option::take)
+            .ok_or(Error::UnknownAircraft(id))?;
+        self.bodies.remove(
+            slot.flight.handle(),
+            &mut self.islands,
+            &mut self.colliders,
+            &mut self.impulse_joints,
+            &mut self.multibody_joints,
+            &mut self.soft_bodies,
+            true,
+        );
+        Ok(())
+    }
+
+    /// The ids of the aircraft in the world, in spawn order.
+    pub fn aircraft_ids(&self) -> impl Iterator<Item = AircraftId> + '_ {
+        self.slots
+            .iter()
+            .enumerate()
+            .filter(|(_, s)| s.is_some())
+            .map(|(i, _)| AircraftId(i as u32))
+    }
+
+    /// How many aircraft are in the world.
+    pub fn aircraft_count(&self) -> usize {
+        self.slots.iter().flatten().count()
+    }
+}
+
+/// Mass properties of no mass for a collider at `offset` in its body: once rapier moves them to the
+/// body frame they are exactly zero, so rapier's sum over the colliders skips them and the body's
+/// mass properties are exactly the definition's, whether the colliders are enabled or not. (A
+/// collider of density 0 has zero mass but a centre of mass at `offset`; rapier's sum then runs the
+/// definition's inertia through an eigen-decomposition, a last-bit rounding that would also differ
+/// with the colliders off, [`FarColliders::Disable`].)
+fn massless_at(offset: Vector) -> MassProperties {
+    MassProperties {
+        local_com: -offset,
+        ..MassProperties::default()
+    }
+}
+
+/// The radius of a sphere about the centre of mass that holds every collider of `aircraft`, m.
+fn collider_radius(aircraft: &Aircraft) -> Real {
+    let def = aircraft.def();
+    let com = convert::array_to_rapier(def.center_of_mass);
+    def.colliders
+        .iter()
+        .map(|c| {
+            let extent = match c.kind {
+                ColliderKind::Ball => c.radius,
+                ColliderKind::Cuboid => convert::array_to_rapier(c.half_extents).length(),
+                ColliderKind::Capsule => c.half_height + c.radius,
+            };
+            (convert::array_to_rapier(c.position) - com).length() + extent
+        })
+        .fold(0.0, Real::max)
+}
+
+/// The body state of trimmed level flight `t` at `position`, toward `heading_deg`: wings level,
+/// the trim's pitch attitude, the trim airspeed along the level heading (m/s), no rotation.
+fn trimmed_body_state(position: Vec3, heading_deg: Real, t: &Trim) -> BodyState {
+    let pose = AircraftPose::from_attitude(position, heading_deg, t.pitch_deg, 0.0);
+    let level = attitude(heading_deg, 0.0, 0.0) * -Vec3::z();
+    BodyState {
+        position,
+        orientation: pose.orientation,
+        linear_velocity: level * t.airspeed_ms,
+        angular_velocity: Vec3::zeros(),
+    }
+}
+
+/// Forget the smoothed AGL and gLoad and the previous velocity, so that a jump of the body does
+/// not show up as a spike in the signals.
+fn restart_smoothing(state: &mut State) {
+    state.agl_smoothed = None;
+    state.prev_velocity = None;
+    state.g_load = 1.0;
+}

@@ -1,0 +1,255 @@
+//! The fixed step and its planner: every aircraft's flight model, then one rapier step, with CCD,
+//! solver substeps and far colliders decided per step ([`World::step`]).
+
+use pfc_core::math::Real;
+use pfc_core::model::Environment;
+use rapier3d::prelude::*;
+
+use super::agl::{AGL_BRUTE_FORCE_MAX_COLLIDERS, agl_filter, cast_agl, scene_colliders};
+use super::config::{FarColliders, MAX_AGL_M, Role};
+use super::state::World;
+use crate::convert;
+
+impl World {
+    /// Run fixed steps for `frame_dt` seconds of real time (the rest carries over). Returns the
+    /// number of steps run.
+    pub fn advance(&mut self, frame_dt: Real) -> usize {
+        if !(frame_dt.is_finite() && frame_dt > 0.0) {
+            return 0;
+        }
+        self.accumulator += frame_dt;
+        let mut n = 0;
+        while self.accumulator >= self.config.dt {
+            self.accumulator -= self.config.dt;
+            self.step();
+            n += 1;
+        }
+        n
+    }
+
+    /// One fixed step: [`WorldConfig::substeps`] times the flight models, then rapier.
+    pub fn step(&mut self) {
+        let h = self.integration_parameters.dt;
+        for _ in 0..self.config.substeps {
+            let plan = match self.config.role {
+                Role::Authority => self.apply_flight_models(h),
+                Role::Replica => {
+                    for s in self.slots.iter_mut().flatten() {
+                        if let Some(r) = s.replica.as_mut() {
+                            r.advance(h);
+                        }
+                    }
+                    Plan::default()
+                }
+            };
+            let mut params = self.integration_parameters;
+            // rapier's CCD only clamps a body that would hit something within the step; when no
+            // aircraft can reach a scene collider, skipping the pass gives the same result.
+            if !plan.ccd {
+                params.max_ccd_substeps = 0;
+            }
+            // One solver substep, plus the others for the aircraft near the scene (see
+            // `apply_flight_models`).
+            if plan.one_substep {
+                params.num_solver_iterations = 1;
+            }
+            self.pipeline.step(
+                Vector::new(0.0, -self.config.gravity, 0.0),
+                &params,
+                &mut self.islands,
+                &mut self.broad_phase,
+                &mut self.narrow_phase,
+                &mut self.bodies,
+                &mut self.colliders,
+                &mut self.impulse_joints,
+                &mut self.multibody_joints,
+                &mut self.soft_bodies,
+                &mut self.ccd_solver,
+                &(),
+                &(),
+            );
+            self.synced_colliders = self.colliders.len();
+            self.time += f64::from(h);
+        }
+        self.steps += 1;
+    }
+
+    /// Run every aircraft's flight model for a substep of `h` seconds, and plan the rapier step
+    /// that follows.
+    ///
+    /// rapier solves every body in `num_solver_iterations` substeps (4 by default), for stiff
+    /// contacts. A body without contacts gains nothing from them: its velocity ends the step the
+    /// same, and in one substep its position takes gravity over the whole step, as it takes the
+    /// flight model's impulses (in four, a trimmed aircraft climbed about 3 cm/s). When the world
+    /// holds nothing but aircraft bodies, the rapier step is planned with one substep, and each
+    /// aircraft that can reach the scene gets the others back as rapier's
+    /// `additional_solver_iterations`: an aircraft on the ground is solved exactly as before.
+    fn apply_flight_models(&mut self, h: Real) -> Plan {
+        let mut scene = std::mem::take(&mut self.scene_buffer);
+        let moving_scene = scene_colliders(&self.bodies, &self.colliders, &mut scene);
+        let use_bvh = self.use_bvh(scene.len());
+        // Bullet CCD (sweeps against dynamic and kinematic bodies) only matters when the scene has
+        // some; against fixed colliders rapier sweeps every fast body anyway.
+        let bullets = self.config.ccd && moving_scene;
+        let lean = self.config.far_colliders == FarColliders::Disable;
+        let substeps = self.integration_parameters.num_solver_iterations.max(1);
+        let one_substep = substeps > 1 && self.bodies.len() == self.slots.iter().flatten().count();
+        let mut aabbs = std::mem::take(&mut self.scene_aabbs);
+        aabbs.clear();
+        let proximity = if !(self.config.ccd || lean || one_substep) {
+            Proximity::Off
+        } else if moving_scene {
+            Proximity::Always
+        } else if !use_bvh && scene.len() <= AGL_BRUTE_FORCE_MAX_COLLIDERS {
+            let skin = self.integration_parameters.prediction_distance();
+            aabbs.extend(
+                scene
+                    .iter()
+                    .filter_map(|h| self.colliders.get(*h))
+                    .map(|c| c.compute_aabb().loosened(skin)),
+            );
+            Proximity::List
+        } else if use_bvh {
+            Proximity::BroadPhase
+        } else {
+            Proximity::Always
+        };
+        let reaches = |reach: &Aabb, bodies: &RigidBodySet, colliders: &ColliderSet| match proximity
+        {
+            Proximity::Off => false,
+            Proximity::Always => true,
+            Proximity::List => aabbs.iter().any(|a| a.intersects(reach)),
+            Proximity::BroadPhase => self
+                .broad_phase
+                .as_query_pipeline(
+                    self.narrow_phase.query_dispatcher(),
+                    bodies,
+                    colliders,
+                    agl_filter(None),
+                )
+                .intersect_aabb_conservative(*reach)
+                .next()
+                .is_some(),
+        };
+        let mut ccd = self.config.ccd && proximity == Proximity::Always;
+        let g = self.config.gravity.abs();
+        for s in self.slots.iter_mut().flatten() {
+            let handle = s.flight.handle();
+            let Some(b) = self.bodies.get(handle) else {
+                s.agl = MAX_AGL_M;
+                continue;
+            };
+            let agl = cast_agl(
+                &self.broad_phase,
+                &self.narrow_phase,
+                &self.bodies,
+                &self.colliders,
+                &scene,
+                use_bvh,
+                Some(handle),
+                convert::to_core_vec(b.translation()),
+            );
+            s.agl = agl;
+            let mut env = Environment {
+                weather: &mut *self.weather,
+                agl,
+            };
+            s.flight.apply(&mut self.bodies, &mut env, h);
+            let b = &mut self.bodies[handle];
+            if b.is_ccd_enabled() != bullets {
+                b.enable_ccd(bullets);
+            }
+            if proximity != Proximity::Off {
+                // Near from a little before the aircraft can reach the scene, far again only well
+                // clear of it, so that its colliders do not flicker at the boundary.
+                let margin = if s.near { FAR_MARGIN_M } else { NEAR_MARGIN_M };
+                s.near = reaches(
+                    &reach_aabb(&self.bodies[handle], s.radius, g, h, margin),
+                    &self.bodies,
+                    &self.colliders,
+                );
+            }
+            let on = s.near || !lean;
+            if on != s.colliders_on {
+                s.colliders_on = on;
+                for c in &s.colliders {
+                    if let Some(c) = self.colliders.get_mut(*c) {
+                        c.set_enabled(on);
+                    }
+                }
+            }
+            let extra = if one_substep && s.near {
+                substeps - 1
+            } else {
+                0
+            };
+            let b = &mut self.bodies[handle];
+            if b.additional_solver_iterations() != extra {
+                b.set_additional_solver_iterations(extra);
+            }
+            // An aircraft that is not near is too far from the scene for CCD to matter.
+            if self.config.ccd && !ccd && s.near {
+                ccd = reaches(
+                    &reach_aabb(&self.bodies[handle], s.radius, g, h, CCD_MARGIN_M),
+                    &self.bodies,
+                    &self.colliders,
+                );
+            }
+        }
+        self.scene_buffer = scene;
+        self.scene_aabbs = aabbs;
+        Plan { ccd, one_substep }
+    }
+}
+
+/// What a rapier step needs, decided by [`World::apply_flight_models`].
+#[derive(Clone, Copy)]
+struct Plan {
+    /// Run rapier's CCD.
+    ccd: bool,
+    /// One solver substep (aircraft near the scene get the others back).
+    one_substep: bool,
+}
+
+impl Default for Plan {
+    fn default() -> Self {
+        Self {
+            ccd: true,
+            one_substep: false,
+        }
+    }
+}
+
+/// How [`World::step`] tells whether an aircraft can reach the scene (for CCD and
+/// [`FarColliders::Disable`]).
+#[derive(Clone, Copy, PartialEq, Eq)]
+enum Proximity {
+    /// Nobody asks.
+    Off,
+    /// Every step (a moving scene, or a big scene the broad phase does not know yet).
+    Always,
+    /// When an aircraft's reach meets one of a few scene colliders' boxes.
+    List,
+    /// When an aircraft's reach meets a scene collider in the broad phase.
+    BroadPhase,
+}
+
+/// Extra room around an aircraft's reach in the CCD proximity test, m.
+const CCD_MARGIN_M: Real = 1.0;
+/// Extra room around an aircraft's reach that makes it near the scene (colliders on with
+/// [`FarColliders::Disable`], all solver substeps), m: more than [`CCD_MARGIN_M`], so that CCD
+/// always has the colliders.
+const NEAR_MARGIN_M: Real = 2.0;
+/// Extra room around an aircraft's reach that must be clear of the scene for a near aircraft to be
+/// far again, m.
+const FAR_MARGIN_M: Real = 10.0;
+
+/// A box holding every point of a body's colliders during the next rapier step of `h` seconds,
+/// with room to spare: the sphere of `radius` about the centre of mass, moved by the velocity (and
+/// gravity `g`) and swept by the rotation, twice over, then grown by `margin`.
+fn reach_aabb(body: &RigidBody, radius: Real, g: Real, h: Real, margin: Real) -> Aabb {
+    let motion = (body.linvel().length() + g * h) * h + body.angvel().length() * radius * h;
+    let r = radius + 2.0 * motion + margin;
+    let c = body.center_of_mass();
+    Aabb::new(c - Vector::splat(r), c + Vector::splat(r))
+}
