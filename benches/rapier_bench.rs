@@ -16,10 +16,9 @@ use std::sync::Arc;
 use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
 use pfc::prelude::{Real, Vec3};
 use pfc::rapier::rapier3d::prelude::{
-    ColliderBuilder, Group, InteractionGroups, InteractionTestMode, MassProperties,
-    RigidBodyBuilder, RigidBodyHandle, Vector,
+    ColliderBuilder, MassProperties, RigidBodyBuilder, RigidBodyHandle, Vector,
 };
-use pfc::rapier::world::AIRCRAFT_GROUP;
+use pfc::rapier::world::AIRCRAFT_GROUPS;
 use pfc::rapier::{FarColliders, World, WorldConfig, presets};
 
 const SPACING_M: Real = 400.0;
@@ -54,11 +53,7 @@ fn bare_world(n: usize) -> (World, Vec<RigidBodyHandle>, usize) {
     let trainer = presets::trainer();
     let def = trainer.def();
     let impulses = trainer.panels().len() + 1 + trainer.engine_count();
-    let groups = InteractionGroups::new(
-        AIRCRAFT_GROUP,
-        Group::ALL.difference(AIRCRAFT_GROUP),
-        InteractionTestMode::And,
-    );
+    let groups = AIRCRAFT_GROUPS;
     let mut handles = Vec::with_capacity(n);
     for i in 0..n {
         let p = grid(i, n);

@@ -160,18 +160,33 @@ pub struct MissionConfig {
     pub cruise_speed_kmh: Real,
 }
 
+/// [`MissionConfig::default`]'s rotation speed, km/h: the trainer lifts off cleanly at 100 km/h.
+pub const DEFAULT_ROTATE_SPEED_KMH: Real = 100.0;
+/// [`MissionConfig::default`]'s stick back during the ground roll, 0..1.
+pub const DEFAULT_TAKEOFF_BACK_PRESSURE: Real = 0.1;
+/// [`MissionConfig::default`]'s climb attitude, deg.
+pub const DEFAULT_CLIMB_PITCH_DEG: Real = 8.0;
+/// [`MissionConfig::default`]'s level-off altitude, m.
+pub const DEFAULT_TARGET_ALTITUDE_M: Real = 300.0;
+/// [`MissionConfig::default`]'s bank in the turn, deg (a right turn).
+pub const DEFAULT_TURN_BANK_DEG: Real = 25.0;
+/// [`MissionConfig::default`]'s heading change, deg.
+pub const DEFAULT_TURN_DEG: Real = 180.0;
+/// [`MissionConfig::default`]'s cruise airspeed, km/h.
+pub const DEFAULT_CRUISE_SPEED_KMH: Real = 180.0;
+
 impl Default for MissionConfig {
-    /// The trainer's mission: rotate at 100 km/h, climb at 8° to 300 m, turn 180° right at 25° of
-    /// bank, cruise at 180 km/h.
+    /// The trainer's mission (the `DEFAULT_*` constants of this module): rotate at 100 km/h, climb
+    /// at 8° to 300 m, turn 180° right at 25° of bank, cruise at 180 km/h.
     fn default() -> Self {
         Self {
-            rotate_speed_kmh: 100.0,
-            takeoff_back_pressure: 0.1,
-            climb_pitch_deg: 8.0,
-            target_altitude_m: 300.0,
-            turn_bank_deg: 25.0,
-            turn_deg: 180.0,
-            cruise_speed_kmh: 180.0,
+            rotate_speed_kmh: DEFAULT_ROTATE_SPEED_KMH,
+            takeoff_back_pressure: DEFAULT_TAKEOFF_BACK_PRESSURE,
+            climb_pitch_deg: DEFAULT_CLIMB_PITCH_DEG,
+            target_altitude_m: DEFAULT_TARGET_ALTITUDE_M,
+            turn_bank_deg: DEFAULT_TURN_BANK_DEG,
+            turn_deg: DEFAULT_TURN_DEG,
+            cruise_speed_kmh: DEFAULT_CRUISE_SPEED_KMH,
         }
     }
 }

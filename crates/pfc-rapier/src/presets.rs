@@ -25,19 +25,37 @@ use pfc_core::aircraft::{Aircraft, AircraftDef};
 
 use crate::error::Error;
 
+/// Every preset: its name and its embedded TOML text, the default first. [`NAMES`], [`DEFAULT`],
+/// [`source`] and the unknown-preset error all derive from this one list.
+const PRESETS: [(&str, &str); 3] = [
+    ("trainer", include_str!("../presets/trainer.toml")),
+    ("glider", include_str!("../presets/glider.toml")),
+    ("twin", include_str!("../presets/twin.toml")),
+];
+
+const fn preset_names() -> [&'static str; PRESETS.len()] {
+    let mut names = [""; PRESETS.len()];
+    let mut i = 0;
+    while i < PRESETS.len() {
+        names[i] = PRESETS[i].0;
+        i += 1;
+    }
+    names
+}
+
+const NAME_LIST: [&str; PRESETS.len()] = preset_names();
+
 /// The preset names, the default first.
-pub const NAMES: &[&str] = &["trainer", "glider", "twin"];
+pub const NAMES: &[&str] = &NAME_LIST;
 /// The default aircraft.
-pub const DEFAULT: &str = "trainer";
+pub const DEFAULT: &str = NAME_LIST[0];
 
 /// The embedded TOML text of a preset.
 pub fn source(name: &str) -> Option<&'static str> {
-    Some(match name {
-        "trainer" => include_str!("../presets/trainer.toml"),
-        "glider" => include_str!("../presets/glider.toml"),
-        "twin" => include_str!("../presets/twin.toml"),
-        _ => return None,
-    })
+    PRESETS
+        .iter()
+        .find(|(n, _)| *n == name)
+        .map(|(_, text)| *text)
 }
 
 /// Parse and validate TOML text; `origin` names it in errors (a file name or path).
@@ -51,22 +69,23 @@ pub fn parse(text: &str, origin: &str) -> Result<(AircraftDef, Aircraft), Error>
     Ok((def, aircraft))
 }
 
-/// A preset's definition, validated, for editing before [`AircraftDef::validate`].
-pub fn load_def(name: &str) -> Result<AircraftDef, Error> {
+/// A preset parsed and validated; an unknown name is an error listing [`NAMES`].
+fn preset(name: &str) -> Result<(AircraftDef, Aircraft), Error> {
     let text = source(name).ok_or_else(|| Error::UnknownPreset {
         name: name.to_string(),
         valid: NAMES,
     })?;
-    parse(text, &format!("{name}.toml")).map(|(d, _)| d)
+    parse(text, &format!("{name}.toml"))
+}
+
+/// A preset's definition, validated, for editing before [`AircraftDef::validate`].
+pub fn load_def(name: &str) -> Result<AircraftDef, Error> {
+    preset(name).map(|(d, _)| d)
 }
 
 /// A preset, validated and ready to fly. An unknown name is an error listing the valid names.
 pub fn load(name: &str) -> Result<Aircraft, Error> {
-    let text = source(name).ok_or_else(|| Error::UnknownPreset {
-        name: name.to_string(),
-        valid: NAMES,
-    })?;
-    parse(text, &format!("{name}.toml")).map(|(_, a)| a)
+    preset(name).map(|(_, a)| a)
 }
 
 /// A definition from a TOML file, validated. Errors name the file's path.
@@ -83,4 +102,26 @@ pub fn load_file(path: impl AsRef<Path>) -> Result<Aircraft, Error> {
 /// fail).
 pub fn trainer() -> Aircraft {
     load(DEFAULT).expect("the embedded trainer preset is valid")
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_name_loads_and_nothing_else_does() {
+        assert_eq!(NAMES, ["trainer", "glider", "twin"]);
+        assert_eq!(DEFAULT, "trainer");
+        for name in NAMES {
+            assert!(load(name).is_ok(), "{name}");
+            assert!(load_def(name).is_ok(), "{name}");
+        }
+        match load("cessna") {
+            Err(Error::UnknownPreset { name, valid }) => {
+                assert_eq!(name, "cessna");
+                assert_eq!(valid, NAMES);
+            }
+            other => panic!("{other:?}"),
+        }
+    }
 }
