@@ -42,12 +42,30 @@ fn run_steps(w: &mut World, bare: &[RigidBodyHandle], impulses: usize, steps: us
     }
 }
 
+/// `text` as a count; a typo stops the run instead of profiling something else.
+fn count(what: &str, text: &str) -> usize {
+    text.parse()
+        .unwrap_or_else(|e| panic!("{what}: `{text}` is not a count: {e}"))
+}
+
+/// An environment knob: absent is `None`, anything but a count stops the run.
+fn env(key: &str) -> Option<usize> {
+    match std::env::var(key) {
+        Ok(v) => Some(count(key, &v)),
+        Err(std::env::VarError::NotPresent) => None,
+        Err(e) => panic!("{key}: {e}"),
+    }
+}
+
 fn main() {
     let mut args = std::env::args().skip(1);
     let mode = args.next().unwrap_or_else(|| "flight".into());
-    let n: usize = args.next().and_then(|a| a.parse().ok()).unwrap_or(64);
-    let steps: usize = args.next().and_then(|a| a.parse().ok()).unwrap_or(2000);
-    let env = |k: &str| std::env::var(k).ok().and_then(|v| v.parse::<usize>().ok());
+    assert!(
+        mode == "flight" || mode == "bare",
+        "mode `{mode}`: expected `flight` or `bare`"
+    );
+    let n = args.next().map_or(64, |a| count("N", &a));
+    let steps = args.next().map_or(2000, |a| count("STEPS", &a));
     let mut w = World::new(pfc_rapier::WorldConfig {
         ccd: env("PFC_CCD").is_none_or(|v| v != 0),
         far_colliders: if env("PFC_FAR_OFF").is_some_and(|v| v != 0) {
