@@ -88,7 +88,7 @@ pub enum FarColliders {
     Keep,
     /// They are disabled while the aircraft cannot reach a scene collider within the step (with
     /// a few metres to spare), and enabled again before it can: the broad phase then has nothing
-    /// to do for an aircraft in flight, about a third of its step. The flight is the same (the
+    /// to do for an aircraft in flight. The flight is the same (the
     /// colliders are massless, and contact needs the scene); your own scene queries do not see
     /// the aircraft while they are off. With dynamic or kinematic scene bodies they stay on.
     Disable,
