@@ -40,7 +40,8 @@ impl World {
     /// model, the time and the step count. The weather source is not included: a stateful source
     /// must be restored by its owner.
     pub fn snapshot(&self) -> WorldSnapshot {
-        // Every field is named, so that a new one does not compile until it is saved or said not to be.
+        // Every field is named, so that a new one does not compile until it is saved or said not
+        // to be.
         let World {
             bodies,
             colliders,

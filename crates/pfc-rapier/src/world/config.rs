@@ -50,10 +50,10 @@ pub enum Ground {
     None,
 }
 
-/// How a [`World`] is built.
+/// How a [`World`](crate::world::World) is built.
 #[derive(Clone, Debug, PartialEq)]
 pub struct WorldConfig {
-    /// Fixed step of [`World::step`], s.
+    /// Fixed step of [`World::step`](crate::world::World::step), s.
     pub dt: Real,
     /// Substeps per fixed step (flight model and rapier step each), at least 1.
     pub substeps: u32,

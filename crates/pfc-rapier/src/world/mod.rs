@@ -29,7 +29,8 @@
 //!   `num_solver_iterations` (those are for contacts); and with [`FarColliders::Disable`] it
 //!   leaves rapier's broad phase altogether. The world sets the aircraft bodies'
 //!   `additional_solver_iterations` itself.
-//! - **Weather**: one [`WeatherSource`] for the whole world, calm by default.
+//! - **Weather**: one [`WeatherSource`](pfc_core::wind::WeatherSource) for the whole world, calm
+//!   by default.
 //! - **Gusts**: each aircraft's gust phase seed can be given at spawn ([`Spawn::gust_seed`]);
 //!   by default it is derived from [`WorldConfig::seed`] and the aircraft's index.
 //!

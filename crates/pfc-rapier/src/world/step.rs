@@ -27,7 +27,8 @@ impl World {
         n
     }
 
-    /// One fixed step: [`WorldConfig::substeps`] times the flight models, then rapier.
+    /// One fixed step: [`WorldConfig::substeps`](crate::world::WorldConfig::substeps) times the
+    /// flight models, then rapier.
     pub fn step(&mut self) {
         let h = self.integration_parameters.dt;
         for _ in 0..self.config.substeps {
