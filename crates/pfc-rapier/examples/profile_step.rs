@@ -16,10 +16,9 @@ use std::sync::Arc;
 
 use pfc_core::math::Vec3;
 use pfc_rapier::rapier3d::prelude::{
-    ColliderBuilder, Group, InteractionGroups, InteractionTestMode, MassProperties,
-    RigidBodyBuilder, RigidBodyHandle, Vector,
+    ColliderBuilder, MassProperties, RigidBodyBuilder, RigidBodyHandle, Vector,
 };
-use pfc_rapier::world::AIRCRAFT_GROUP;
+use pfc_rapier::world::AIRCRAFT_GROUPS;
 use pfc_rapier::{World, presets};
 
 fn grid(i: usize, n: usize) -> Vec3 {
@@ -43,12 +42,30 @@ fn run_steps(w: &mut World, bare: &[RigidBodyHandle], impulses: usize, steps: us
     }
 }
 
+/// `text` as a count; a typo stops the run instead of profiling something else.
+fn count(what: &str, text: &str) -> usize {
+    text.parse()
+        .unwrap_or_else(|e| panic!("{what}: `{text}` is not a count: {e}"))
+}
+
+/// An environment knob: absent is `None`, anything but a count stops the run.
+fn env(key: &str) -> Option<usize> {
+    match std::env::var(key) {
+        Ok(v) => Some(count(key, &v)),
+        Err(std::env::VarError::NotPresent) => None,
+        Err(e) => panic!("{key}: {e}"),
+    }
+}
+
 fn main() {
     let mut args = std::env::args().skip(1);
     let mode = args.next().unwrap_or_else(|| "flight".into());
-    let n: usize = args.next().and_then(|a| a.parse().ok()).unwrap_or(64);
-    let steps: usize = args.next().and_then(|a| a.parse().ok()).unwrap_or(2000);
-    let env = |k: &str| std::env::var(k).ok().and_then(|v| v.parse::<usize>().ok());
+    assert!(
+        mode == "flight" || mode == "bare",
+        "mode `{mode}`: expected `flight` or `bare`"
+    );
+    let n = args.next().map_or(64, |a| count("N", &a));
+    let steps = args.next().map_or(2000, |a| count("STEPS", &a));
     let mut w = World::new(pfc_rapier::WorldConfig {
         ccd: env("PFC_CCD").is_none_or(|v| v != 0),
         far_colliders: if env("PFC_FAR_OFF").is_some_and(|v| v != 0) {
@@ -71,11 +88,7 @@ fn main() {
     let trainer = Arc::new(presets::trainer());
     let impulses = trainer.panels().len() + 1 + trainer.engine_count();
     let mut bare = Vec::new();
-    let groups = InteractionGroups::new(
-        AIRCRAFT_GROUP,
-        Group::ALL.difference(AIRCRAFT_GROUP),
-        InteractionTestMode::And,
-    );
+    let groups = AIRCRAFT_GROUPS;
     if mode == "bare" && env("PFC_ITERS").is_none() {
         // What a world of aircraft plans for aircraft in flight.
         w.integration_parameters.num_solver_iterations = 1;
