@@ -12,7 +12,7 @@ use crate::definition;
 use crate::error::{Error, Result, guard};
 
 /// The lift model named by a `model` argument.
-pub fn lift_model(name: &str) -> Result<LiftModel> {
+pub(crate) fn lift_model(name: &str) -> Result<LiftModel> {
     match name {
         "spec" => Ok(LiftModel::Spec),
         "khan_nahon" => Ok(LiftModel::KhanNahon),
@@ -66,7 +66,7 @@ fn surface_index(
 }
 
 /// `(cl, cd, cm)`, float64 arrays.
-pub type CoefficientArrays<'py> = (
+pub(crate) type CoefficientArrays<'py> = (
     Bound<'py, PyArray1<f64>>,
     Bound<'py, PyArray1<f64>>,
     Bound<'py, PyArray1<f64>>,
@@ -78,7 +78,7 @@ pub type CoefficientArrays<'py> = (
 /// surface's own lift model; `"spec"` or `"khan_nahon"` overrides it.
 #[pyfunction]
 #[pyo3(signature = (aircraft, surface, alpha_deg, *, model=None, deflection_deg=0.0))]
-pub fn surface_coefficients<'py>(
+pub(crate) fn surface_coefficients<'py>(
     py: Python<'py>,
     aircraft: &Bound<'py, PyAny>,
     surface: &Bound<'py, PyAny>,

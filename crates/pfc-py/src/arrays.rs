@@ -11,7 +11,7 @@ use pyo3::prelude::*;
 use crate::error::{Error, Result};
 
 /// A float as Python prints it: `nan`, `inf`, `-1.0`, `0.1`.
-pub fn py_float(v: f64) -> String {
+pub(crate) fn py_float(v: f64) -> String {
     if v.is_nan() {
         "nan".into()
     } else if v.is_infinite() {
@@ -22,7 +22,7 @@ pub fn py_float(v: f64) -> String {
 }
 
 /// A finite float argument as the core's scalar.
-pub fn finite(name: &str, v: f64) -> Result<Real> {
+pub(crate) fn finite(name: &str, v: f64) -> Result<Real> {
     if v.is_finite() {
         Ok(v as Real)
     } else {
@@ -34,7 +34,7 @@ pub fn finite(name: &str, v: f64) -> Result<Real> {
 }
 
 /// A Python sequence or array of exactly `N` finite floats.
-pub fn floats<const N: usize>(name: &str, obj: &Bound<'_, PyAny>) -> Result<[f64; N]> {
+pub(crate) fn floats<const N: usize>(name: &str, obj: &Bound<'_, PyAny>) -> Result<[f64; N]> {
     let np = obj.py().import("numpy").map_err(internal)?;
     let arr = np.call_method1("asarray", (obj, "float64")).map_err(|_| {
         Error::argument(
@@ -69,7 +69,7 @@ pub fn floats<const N: usize>(name: &str, obj: &Bound<'_, PyAny>) -> Result<[f64
 }
 
 /// A 3-vector argument (m, m/s or rad/s, world frame).
-pub fn vec3(name: &str, obj: &Bound<'_, PyAny>) -> Result<Vec3> {
+pub(crate) fn vec3(name: &str, obj: &Bound<'_, PyAny>) -> Result<Vec3> {
     let [x, y, z] = floats::<3>(name, obj)?;
     Ok(Vec3::new(x as Real, y as Real, z as Real))
 }
@@ -78,13 +78,13 @@ pub fn vec3(name: &str, obj: &Bound<'_, PyAny>) -> Result<Vec3> {
 const MIN_QUAT_NORM: f64 = 1.0e-6;
 
 /// A quaternion argument `(x, y, z, w)`, normalized.
-pub fn quat(name: &str, obj: &Bound<'_, PyAny>) -> Result<Quat> {
+pub(crate) fn quat(name: &str, obj: &Bound<'_, PyAny>) -> Result<Quat> {
     let q = floats::<4>(name, obj)?;
     quat_from(name, q)
 }
 
 /// A unit quaternion from `(x, y, z, w)`.
-pub fn quat_from(name: &str, [x, y, z, w]: [f64; 4]) -> Result<Quat> {
+pub(crate) fn quat_from(name: &str, [x, y, z, w]: [f64; 4]) -> Result<Quat> {
     let norm = (x * x + y * y + z * z + w * w).sqrt();
     if norm < MIN_QUAT_NORM {
         return Err(Error::argument(
@@ -98,23 +98,31 @@ pub fn quat_from(name: &str, [x, y, z, w]: [f64; 4]) -> Result<Quat> {
 }
 
 /// `(x, y, z, w)` of a quaternion.
-pub fn quat_xyzw(q: &Quat) -> [Real; 4] {
+pub(crate) fn quat_xyzw(q: &Quat) -> [Real; 4] {
     let c = q.quaternion().coords; // nalgebra stores (i, j, k, w)
     [c.x, c.y, c.z, c.w]
 }
 
 /// A float64 numpy array of a vector.
-pub fn array<'py, const N: usize>(py: Python<'py>, v: [Real; N]) -> Bound<'py, PyArray1<f64>> {
+pub(crate) fn array<'py, const N: usize>(
+    py: Python<'py>,
+    v: [Real; N],
+) -> Bound<'py, PyArray1<f64>> {
     PyArray1::from_iter(py, v.iter().map(|x| *x as f64))
 }
 
 /// A float64 numpy array of a 3-vector.
-pub fn array3<'py>(py: Python<'py>, v: &Vec3) -> Bound<'py, PyArray1<f64>> {
+pub(crate) fn array3<'py>(py: Python<'py>, v: &Vec3) -> Bound<'py, PyArray1<f64>> {
     array(py, [v.x, v.y, v.z])
 }
 
 /// A `[n, k]` float array argument, converted to float32 (any real dtype is accepted).
-pub fn rows<'py>(name: &str, obj: &Bound<'py, PyAny>, n: usize, k: usize) -> Result<Vec<f32>> {
+pub(crate) fn rows<'py>(
+    name: &str,
+    obj: &Bound<'py, PyAny>,
+    n: usize,
+    k: usize,
+) -> Result<Vec<f32>> {
     let np = obj.py().import("numpy").map_err(internal)?;
     let arr = np.call_method1("asarray", (obj, "float32")).map_err(|_| {
         Error::shape(
@@ -145,7 +153,7 @@ pub fn rows<'py>(name: &str, obj: &Bound<'py, PyAny>, n: usize, k: usize) -> Res
 }
 
 /// Every value finite; the error names the row and column.
-pub fn check_finite(name: &str, values: &[f32], k: usize) -> Result<()> {
+pub(crate) fn check_finite(name: &str, values: &[f32], k: usize) -> Result<()> {
     match values.iter().position(|v| !v.is_finite()) {
         None => Ok(()),
         Some(i) => Err(Error::argument(
@@ -156,7 +164,7 @@ pub fn check_finite(name: &str, values: &[f32], k: usize) -> Result<()> {
 }
 
 /// `(1024, 5)`.
-pub fn shape_str(shape: &[usize]) -> String {
+pub(crate) fn shape_str(shape: &[usize]) -> String {
     match shape {
         [a] => format!("({a},)"),
         _ => format!(
@@ -171,7 +179,7 @@ pub fn shape_str(shape: &[usize]) -> String {
 }
 
 /// `float64 (1024, 4)` for an array, the type name otherwise.
-pub fn describe(obj: &Bound<'_, PyAny>) -> String {
+pub(crate) fn describe(obj: &Bound<'_, PyAny>) -> String {
     if let (Ok(dtype), Ok(shape)) = (obj.getattr("dtype"), obj.getattr("shape")) {
         let shape: Vec<usize> = shape.extract().unwrap_or_default();
         return format!("{dtype} {}", shape_str(&shape));
@@ -192,12 +200,12 @@ pub fn describe(obj: &Bound<'_, PyAny>) -> String {
 }
 
 /// A float32 `[n, k]` array of zeros.
-pub fn zeros2<'py>(py: Python<'py>, n: usize, k: usize) -> Bound<'py, PyArray2<f32>> {
+pub(crate) fn zeros2<'py>(py: Python<'py>, n: usize, k: usize) -> Bound<'py, PyArray2<f32>> {
     PyArray2::zeros(py, [n, k], false)
 }
 
 /// Wrap an unexpected Python failure (e.g. numpy missing) as an internal error.
-pub fn internal(e: PyErr) -> Error {
+pub(crate) fn internal(e: PyErr) -> Error {
     Error::Internal {
         reason: e.to_string(),
     }

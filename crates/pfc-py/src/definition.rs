@@ -18,7 +18,7 @@ use pyo3::types::{PyBool, PyDict, PyFloat, PyInt, PyList, PyString, PyTuple};
 use crate::error::{Error, Result};
 
 /// Names of the presets shipped in the wheel (embedded in pfc-rapier), the default first.
-pub fn preset_names() -> Vec<String> {
+pub(crate) fn preset_names() -> Vec<String> {
     pfc_rapier::presets::NAMES
         .iter()
         .map(|s| s.to_string())
@@ -135,7 +135,7 @@ fn from_table(table: toml::Table, file: Option<&str>) -> Result<AircraftDef> {
 }
 
 /// Parse TOML text (a file's contents) into a definition. Syntax errors name the line.
-pub fn from_toml_text(text: &str, file: Option<&str>) -> Result<AircraftDef> {
+pub(crate) fn from_toml_text(text: &str, file: Option<&str>) -> Result<AircraftDef> {
     let table: toml::Table = text.parse().map_err(|e: toml::de::Error| {
         let line = e
             .span()
@@ -178,7 +178,7 @@ fn from_name(name: &str) -> Result<AircraftDef> {
 }
 
 /// The unvalidated definition an `aircraft` argument describes.
-pub fn definition(obj: &Bound<'_, PyAny>) -> Result<AircraftDef> {
+pub(crate) fn definition(obj: &Bound<'_, PyAny>) -> Result<AircraftDef> {
     if let Ok(s) = obj.cast::<PyString>() {
         return from_name(&s.to_string());
     }
@@ -203,7 +203,9 @@ pub fn definition(obj: &Bound<'_, PyAny>) -> Result<AircraftDef> {
 }
 
 /// The validated aircraft an `aircraft` argument describes.
-pub fn aircraft(obj: &Bound<'_, PyAny>) -> Result<(AircraftDef, pfc_core::aircraft::Aircraft)> {
+pub(crate) fn aircraft(
+    obj: &Bound<'_, PyAny>,
+) -> Result<(AircraftDef, pfc_core::aircraft::Aircraft)> {
     let def = definition(obj)?;
     let file = obj
         .cast::<PyString>()
@@ -257,7 +259,7 @@ fn to_python<'py>(py: Python<'py>, v: &toml::Value) -> PyResult<Bound<'py, PyAny
 }
 
 /// A definition as a Python dict, every field present (the schema of the TOML files).
-pub fn to_dict<'py>(py: Python<'py>, def: &AircraftDef) -> PyResult<Bound<'py, PyAny>> {
+pub(crate) fn to_dict<'py>(py: Python<'py>, def: &AircraftDef) -> PyResult<Bound<'py, PyAny>> {
     let v = toml::Value::try_from(def).map_err(|e| {
         PyErr::from(Error::Internal {
             reason: format!("cannot convert the definition: {e}"),
@@ -268,7 +270,7 @@ pub fn to_dict<'py>(py: Python<'py>, def: &AircraftDef) -> PyResult<Bound<'py, P
 
 /// `pfc.aircraft_definition(aircraft)`: the full definition (defaults filled in) as a dict.
 #[pyfunction]
-pub fn aircraft_definition<'py>(
+pub(crate) fn aircraft_definition<'py>(
     py: Python<'py>,
     aircraft: &Bound<'py, PyAny>,
 ) -> PyResult<Bound<'py, PyAny>> {
@@ -278,6 +280,6 @@ pub fn aircraft_definition<'py>(
 
 /// `pfc.presets()`: the names of the built-in aircraft.
 #[pyfunction]
-pub fn presets() -> Vec<String> {
+pub(crate) fn presets() -> Vec<String> {
     preset_names()
 }

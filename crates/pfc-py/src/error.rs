@@ -31,7 +31,7 @@ use pyo3::types::{PyDict, PyTuple, PyType};
 
 /// Everything that can go wrong in a binding call.
 #[derive(Debug, Clone, PartialEq)]
-pub enum Error {
+pub(crate) enum Error {
     /// A definition that cannot fly: the field's path (`surfaces[3].chord`) and the reason.
     Definition {
         /// Field path.
@@ -103,11 +103,11 @@ pub enum Error {
 }
 
 /// Result of a binding call.
-pub type Result<T> = std::result::Result<T, Error>;
+pub(crate) type Result<T> = std::result::Result<T, Error>;
 
 impl Error {
     /// An [`Error::Argument`].
-    pub fn argument(argument: impl Into<String>, reason: impl Into<String>) -> Self {
+    pub(crate) fn argument(argument: impl Into<String>, reason: impl Into<String>) -> Self {
         Error::Argument {
             argument: argument.into(),
             reason: reason.into(),
@@ -115,7 +115,7 @@ impl Error {
     }
 
     /// An [`Error::Shape`].
-    pub fn shape(
+    pub(crate) fn shape(
         argument: impl Into<String>,
         expected: impl Into<String>,
         got: impl Into<String>,
@@ -128,7 +128,7 @@ impl Error {
     }
 
     /// A core definition error, optionally from a file.
-    pub fn definition(e: CoreDefinitionError, file: Option<String>) -> Self {
+    pub(crate) fn definition(e: CoreDefinitionError, file: Option<String>) -> Self {
         Error::Definition {
             path: e.path,
             reason: e.reason,
@@ -137,7 +137,7 @@ impl Error {
     }
 
     /// The exception message.
-    pub fn message(&self) -> String {
+    pub(crate) fn message(&self) -> String {
         match self {
             Error::Definition { path, reason, file } => match file {
                 Some(f) => format!("{path}: {reason} (in '{f}')"),
@@ -220,18 +220,18 @@ impl From<pfc_rapier::Error> for Error {
 }
 
 /// The exception classes, created once per interpreter.
-pub struct Classes {
-    pub pfc: Py<PyType>,
-    pub definition: Py<PyType>,
-    pub preset: Py<PyType>,
-    pub file: Py<PyType>,
-    pub argument: Py<PyType>,
-    pub shape: Py<PyType>,
-    pub aircraft_index: Py<PyType>,
-    pub wind: Py<PyType>,
-    pub snapshot: Py<PyType>,
-    pub trim: Py<PyType>,
-    pub internal: Py<PyType>,
+pub(crate) struct Classes {
+    pub(crate) pfc: Py<PyType>,
+    pub(crate) definition: Py<PyType>,
+    pub(crate) preset: Py<PyType>,
+    pub(crate) file: Py<PyType>,
+    pub(crate) argument: Py<PyType>,
+    pub(crate) shape: Py<PyType>,
+    pub(crate) aircraft_index: Py<PyType>,
+    pub(crate) wind: Py<PyType>,
+    pub(crate) snapshot: Py<PyType>,
+    pub(crate) trim: Py<PyType>,
+    pub(crate) internal: Py<PyType>,
 }
 
 static CLASSES: PyOnceLock<Classes> = PyOnceLock::new();
@@ -364,12 +364,12 @@ fn build(py: Python<'_>) -> PyResult<Classes> {
 }
 
 /// The exception classes of this interpreter.
-pub fn classes(py: Python<'_>) -> PyResult<&Classes> {
+pub(crate) fn classes(py: Python<'_>) -> PyResult<&Classes> {
     CLASSES.get_or_try_init(py, || build(py))
 }
 
 /// Put the classes in the module.
-pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
+pub(crate) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     let c = classes(m.py())?;
     for t in [
         &c.pfc,
@@ -452,7 +452,7 @@ impl From<Error> for PyErr {
 }
 
 /// The text of a caught panic payload.
-pub fn panic_message(payload: &(dyn std::any::Any + Send)) -> String {
+pub(crate) fn panic_message(payload: &(dyn std::any::Any + Send)) -> String {
     if let Some(s) = payload.downcast_ref::<&str>() {
         (*s).to_string()
     } else if let Some(s) = payload.downcast_ref::<String>() {
@@ -463,7 +463,7 @@ pub fn panic_message(payload: &(dyn std::any::Any + Send)) -> String {
 }
 
 /// Run `f`, turning a Rust panic into [`Error::Internal`]: no panic crosses into Python.
-pub fn guard<T>(f: impl FnOnce() -> Result<T>) -> Result<T> {
+pub(crate) fn guard<T>(f: impl FnOnce() -> Result<T>) -> Result<T> {
     catch_unwind(AssertUnwindSafe(f)).unwrap_or_else(|p| {
         Err(Error::Internal {
             reason: panic_message(p.as_ref()),
@@ -472,7 +472,7 @@ pub fn guard<T>(f: impl FnOnce() -> Result<T>) -> Result<T> {
 }
 
 /// [`guard`] for code that returns a `PyResult` (and may already carry a Python exception).
-pub fn guard_py<T>(f: impl FnOnce() -> PyResult<T>) -> PyResult<T> {
+pub(crate) fn guard_py<T>(f: impl FnOnce() -> PyResult<T>) -> PyResult<T> {
     catch_unwind(AssertUnwindSafe(f)).unwrap_or_else(|p| {
         Err(Error::Internal {
             reason: panic_message(p.as_ref()),

@@ -43,35 +43,35 @@ use crate::snapshot::Snapshot;
 use crate::wind::{self, WindArg};
 
 /// The observation columns, in order.
-pub const OBSERVATION_COLUMNS: [&str; 13] = [
+pub(crate) const OBSERVATION_COLUMNS: [&str; 13] = [
     "x", "y", "z", "vx", "vy", "vz", "qx", "qy", "qz", "qw", "wx", "wy", "wz",
 ];
 /// Columns of `controls`.
-pub const CONTROL_COLUMNS: [&str; 5] = ["pitch", "roll", "yaw", "throttle", "flaps"];
+pub(crate) const CONTROL_COLUMNS: [&str; 5] = ["pitch", "roll", "yaw", "throttle", "flaps"];
 /// Observation columns per aircraft.
 const OBS: usize = OBSERVATION_COLUMNS.len();
 /// Control columns per aircraft.
 const CTRL: usize = CONTROL_COLUMNS.len();
 /// Distance between neighbouring aircraft of the starting grid, m: far enough apart that their
 /// bounding boxes never overlap, which keeps rapier's broad phase cheap.
-pub const GRID_SPACING_M: Real = 50.0;
+pub(crate) const GRID_SPACING_M: Real = 50.0;
 
 /// Worlds per thread: a few chunks per thread let rayon's work stealing even out a core that
 /// another process is using, at the cost of one small rapier world each.
-pub const WORLDS_PER_THREAD: usize = 4;
+pub(crate) const WORLDS_PER_THREAD: usize = 4;
 
 /// Most aircraft in one world. Each world's rapier step has a fixed cost (about as much as three
 /// aircraft), and rapier's per-body cost grows a little with the world: counted in instructions
 /// (callgrind, 1024 trainers in flight, one thread) a Fleet is cheapest with worlds of 64
 /// (32: +12 %; 128, 256 and 1024: +2 to +3 %), and smaller worlds also stay in the caches.
-pub const MAX_AIRCRAFT_PER_WORLD: usize = 64;
+pub(crate) const MAX_AIRCRAFT_PER_WORLD: usize = 64;
 
 static NEXT_UID: AtomicU64 = AtomicU64::new(1 << 32);
 
 /// Where aircraft `i` of `n` starts, relative to the runway threshold: a square grid on the
 /// ground, columns along X centred on the runway, rows down the runway (−Z), [`GRID_SPACING_M`]
 /// apart.
-pub fn grid_offset(i: usize, n: usize) -> Vec3 {
+pub(crate) fn grid_offset(i: usize, n: usize) -> Vec3 {
     let side = (n as f64).sqrt().ceil().max(1.0) as usize;
     let (col, row) = (i % side, i / side);
     Vec3::new(
@@ -137,7 +137,7 @@ impl Chunk {
 
 /// N aircraft of one type, stepped together.
 #[pyclass(module = "pfc._pfc")]
-pub struct Fleet {
+pub(crate) struct Fleet {
     chunks: Locked<Vec<Chunk>>,
     aircraft: Arc<Aircraft>,
     n: usize,

@@ -29,10 +29,10 @@ use crate::arrays;
 use crate::error::{Error, Result};
 
 /// Largest fixed step the bindings accept, s.
-pub const MAX_DT: f64 = 0.1;
+pub(crate) const MAX_DT: f64 = 0.1;
 
 /// A checked `dt` argument, s.
-pub fn dt_arg(dt: f64) -> Result<Real> {
+pub(crate) fn dt_arg(dt: f64) -> Result<Real> {
     if dt.is_finite() && dt > 0.0 && dt <= MAX_DT {
         Ok(dt as Real)
     } else {
@@ -47,7 +47,7 @@ pub fn dt_arg(dt: f64) -> Result<Real> {
 }
 
 /// A checked `seed` argument: an integer in 0..2⁶⁴.
-pub fn seed_arg(seed: i128) -> Result<u64> {
+pub(crate) fn seed_arg(seed: i128) -> Result<u64> {
     u64::try_from(seed).map_err(|_| {
         Error::argument(
             "seed",
@@ -67,7 +67,7 @@ pub fn seed_arg(seed: i128) -> Result<u64> {
 /// The aircraft's colliders are off while they are far from the ground
 /// ([`FarColliders::Disable`]): Python has no scene queries that would miss them, and rapier's broad
 /// phase then costs nothing in flight.
-pub fn new_world(dt: Real, seed: u64, ccd: bool) -> World {
+pub(crate) fn new_world(dt: Real, seed: u64, ccd: bool) -> World {
     World::new(WorldConfig {
         dt,
         seed,
@@ -79,19 +79,19 @@ pub fn new_world(dt: Real, seed: u64, ccd: bool) -> World {
 
 /// Where an aircraft starts: on the runway threshold at rest, nose down the runway (heading 0),
 /// moved by `offset` (m) along the ground.
-pub fn spawn_on_ground(aircraft: &Aircraft, offset: Vec3) -> Spawn {
+pub(crate) fn spawn_on_ground(aircraft: &Aircraft, offset: Vec3) -> Spawn {
     let mut s = Spawn::on_runway(gear_height(aircraft));
     s.pose.position += offset;
     s
 }
 
 /// The gust phase of aircraft `i` of a `Fleet(seed=s)` (see the module docs).
-pub fn fleet_gust_seed(seed: u64, i: usize) -> Real {
+pub(crate) fn fleet_gust_seed(seed: u64, i: usize) -> Real {
     default_gust_seed(seed.wrapping_add(i as u64), 0)
 }
 
 /// Heading of an orientation, deg in [0, 360): 0 along −Z, 90 along +X (the `heading` signal).
-pub fn heading_deg(state: &BodyState) -> Real {
+pub(crate) fn heading_deg(state: &BodyState) -> Real {
     let f = state.orientation * -Vec3::z();
     if f.x * f.x + f.z * f.z < 1.0e-12 {
         0.0
@@ -101,7 +101,7 @@ pub fn heading_deg(state: &BodyState) -> Real {
 }
 
 /// A trim for `aircraft`, with the arguments checked.
-pub fn solve_trim(aircraft: &Aircraft, airspeed: f64, altitude: f64) -> Result<Trim> {
+pub(crate) fn solve_trim(aircraft: &Aircraft, airspeed: f64, altitude: f64) -> Result<Trim> {
     let v = arrays::finite("airspeed", airspeed)?;
     let h = arrays::finite("altitude", altitude)?;
     if v <= 0.0 {
@@ -116,7 +116,7 @@ pub fn solve_trim(aircraft: &Aircraft, airspeed: f64, altitude: f64) -> Result<T
 /// Put aircraft `id` in the trimmed level flight `t` at altitude `t.altitude_m`, over the point
 /// where it is now and keeping its heading: wings level, pitch attitude and velocity of the trim,
 /// no rotation, trim controls (flaps up), engines at the trim RPM, smoothed signals restarted.
-pub fn place_trimmed(world: &mut World, id: AircraftId, t: &Trim) -> Result<()> {
+pub(crate) fn place_trimmed(world: &mut World, id: AircraftId, t: &Trim) -> Result<()> {
     let now = world.body_state(id)?;
     let heading = heading_deg(&now);
     let position = Vec3::new(now.position.x, t.altitude_m, now.position.z);
@@ -150,7 +150,7 @@ pub fn place_trimmed(world: &mut World, id: AircraftId, t: &Trim) -> Result<()> 
 /// A copy of the flight model runs one tick on the current body state; only its signals are kept,
 /// so the dynamics, the engines and the wind clocks are untouched. The weather source is not read:
 /// the copy uses the last steady wind sampled.
-pub fn refresh_signals(world: &mut World, id: AircraftId) -> Result<()> {
+pub(crate) fn refresh_signals(world: &mut World, id: AircraftId) -> Result<()> {
     let body = world.body_state(id)?;
     let agl = world.height_above_ground(body.position);
     let dt = world.dt();
@@ -175,14 +175,14 @@ pub fn refresh_signals(world: &mut World, id: AircraftId) -> Result<()> {
 
 /// Forget the smoothed AGL and gLoad and the previous velocity, so a teleport does not show up as a
 /// spike in the signals.
-pub fn restart_smoothing(state: &mut State) {
+pub(crate) fn restart_smoothing(state: &mut State) {
     state.agl_smoothed = None;
     state.prev_velocity = None;
     state.g_load = 1.0;
 }
 
 /// The trim as the dict `Sim.trim` returns.
-pub fn trim_dict<'py>(py: Python<'py>, t: &Trim) -> PyResult<Bound<'py, PyDict>> {
+pub(crate) fn trim_dict<'py>(py: Python<'py>, t: &Trim) -> PyResult<Bound<'py, PyDict>> {
     let d = PyDict::new(py);
     d.set_item("throttle", t.throttle as f64)?;
     d.set_item("pitch", t.pitch_input as f64)?;
@@ -201,17 +201,17 @@ pub fn trim_dict<'py>(py: Python<'py>, t: &Trim) -> PyResult<Bound<'py, PyDict>>
 
 /// Controls given as optional keywords, over the current ones.
 #[derive(Clone, Copy, Debug, Default)]
-pub struct ControlArgs {
-    pub pitch: Option<f64>,
-    pub roll: Option<f64>,
-    pub yaw: Option<f64>,
-    pub throttle: Option<f64>,
-    pub flaps: Option<f64>,
+pub(crate) struct ControlArgs {
+    pub(crate) pitch: Option<f64>,
+    pub(crate) roll: Option<f64>,
+    pub(crate) yaw: Option<f64>,
+    pub(crate) throttle: Option<f64>,
+    pub(crate) flaps: Option<f64>,
 }
 
 impl ControlArgs {
     /// `current` with the given values replaced; each must be finite (the core clamps the range).
-    pub fn over(&self, current: ControlInputs) -> Result<ControlInputs> {
+    pub(crate) fn over(&self, current: ControlInputs) -> Result<ControlInputs> {
         let pick = |name: &str, v: Option<f64>, old: Real| -> Result<Real> {
             v.map_or(Ok(old), |v| arrays::finite(name, v))
         };
@@ -226,7 +226,10 @@ impl ControlArgs {
 }
 
 /// The controls as a dict.
-pub fn controls_dict<'py>(py: Python<'py>, c: &ControlInputs) -> PyResult<Bound<'py, PyDict>> {
+pub(crate) fn controls_dict<'py>(
+    py: Python<'py>,
+    c: &ControlInputs,
+) -> PyResult<Bound<'py, PyDict>> {
     let d = PyDict::new(py);
     d.set_item("pitch", c.pitch as f64)?;
     d.set_item("roll", c.roll as f64)?;
@@ -237,7 +240,7 @@ pub fn controls_dict<'py>(py: Python<'py>, c: &ControlInputs) -> PyResult<Bound<
 }
 
 /// Health given as optional keywords, over the current inputs.
-pub fn health_over(
+pub(crate) fn health_over(
     current: Inputs,
     engines: usize,
     hull: Option<f64>,
@@ -278,7 +281,7 @@ pub fn health_over(
 }
 
 /// The health part of the inputs as a dict.
-pub fn health_dict<'py>(
+pub(crate) fn health_dict<'py>(
     py: Python<'py>,
     i: &Inputs,
     engines: usize,
@@ -296,18 +299,18 @@ pub fn health_dict<'py>(
 
 /// A state override given as optional values.
 #[derive(Clone, Copy, Debug, Default)]
-pub struct StateArgs {
-    pub position: Option<Vec3>,
-    pub velocity: Option<Vec3>,
-    pub attitude: Option<pfc_core::math::Quat>,
-    pub angular_velocity: Option<Vec3>,
+pub(crate) struct StateArgs {
+    pub(crate) position: Option<Vec3>,
+    pub(crate) velocity: Option<Vec3>,
+    pub(crate) attitude: Option<pfc_core::math::Quat>,
+    pub(crate) angular_velocity: Option<Vec3>,
 }
 
 impl StateArgs {
     /// Teleport aircraft `id`: the given parts replace the current ones. The smoothed signals
     /// restart so the jump does not show up as a spike in gLoad or altitudeAGL, and the signals
     /// are recomputed for the new state.
-    pub fn apply(&self, world: &mut World, id: AircraftId) -> Result<()> {
+    pub(crate) fn apply(&self, world: &mut World, id: AircraftId) -> Result<()> {
         let mut s = world.body_state(id)?;
         if let Some(p) = self.position {
             s.position = p;
@@ -329,30 +332,30 @@ impl StateArgs {
 
 /// A `World` made shareable between threads for pyo3 (which requires `Sync` classes): the world's
 /// weather source is only `Send`. `&mut` access needs no lock; `&` access takes an uncontended one.
-pub struct Locked<T>(std::sync::Mutex<T>);
+pub(crate) struct Locked<T>(std::sync::Mutex<T>);
 
 impl<T> Locked<T> {
     /// Wrap `value`.
-    pub fn new(value: T) -> Self {
+    pub(crate) fn new(value: T) -> Self {
         Self(std::sync::Mutex::new(value))
     }
 
     /// Shared access (a caught panic cannot leave the value unusable: poisoning is ignored).
-    pub fn get(&self) -> std::sync::MutexGuard<'_, T> {
+    pub(crate) fn get(&self) -> std::sync::MutexGuard<'_, T> {
         self.0.lock().unwrap_or_else(|e| e.into_inner())
     }
 
     /// Exclusive access, without locking.
-    pub fn get_mut(&mut self) -> &mut T {
+    pub(crate) fn get_mut(&mut self) -> &mut T {
         self.0.get_mut().unwrap_or_else(|e| e.into_inner())
     }
 }
 
 /// One aircraft to (re)create: its validated definition and how it starts.
 #[derive(Clone, Debug)]
-pub struct Entry {
-    pub aircraft: Arc<Aircraft>,
-    pub spawn: Spawn,
+pub(crate) struct Entry {
+    pub(crate) aircraft: Arc<Aircraft>,
+    pub(crate) spawn: Spawn,
 }
 
 /// `pfc.attitude(heading_deg, pitch_deg, bank_deg)`: the quaternion `(x, y, z, w)` (body to world)
@@ -360,7 +363,7 @@ pub struct Entry {
 /// (right wing down positive): the inverse of the `heading`, `pitch` and `bank` signals.
 #[pyfunction(name = "attitude")]
 #[pyo3(signature = (heading_deg=0.0, pitch_deg=0.0, bank_deg=0.0))]
-pub fn attitude_quat(
+pub(crate) fn attitude_quat(
     heading_deg: f64,
     pitch_deg: f64,
     bank_deg: f64,

@@ -10,33 +10,36 @@
 //!
 //! | file | Python names |
 //! |---|---|
-//! | [`error`] | `PfcError` and its subclasses, mapped from the Rust errors in one `match` |
-//! | [`definition`] | the `aircraft` argument (preset, TOML path, dict); `aircraft_definition`, `presets` |
-//! | [`wind`] | the `wind` argument (vector, callable, object); `wind_from` |
-//! | [`signals`] | signal names and units; `SIGNAL_UNITS` |
-//! | [`aero`] | `surface_coefficients` (the core's `aero::coefficients`) |
-//! | [`arrays`] | vectors, quaternions `(x, y, z, w)` and `[N, k]` arrays in and out |
-//! | [`flight`] | what `Sim` and `Fleet` share: spawning, trim, teleports, gust seeds |
-//! | [`sim`] | `Sim` |
-//! | [`fleet`] | `Fleet`, `OBSERVATION_COLUMNS`, `CONTROL_COLUMNS` |
-//! | [`snapshot`] | `Snapshot` |
-//! | [`pilot`] | `Pilot`, pfc-rapier's scripted mission |
+//! | `error.rs` | `PfcError` and its subclasses, mapped from the Rust errors in one `match` |
+//! | `definition.rs` | the `aircraft` argument (preset, TOML path, dict); `aircraft_definition`, `presets` |
+//! | `wind.rs` | the `wind` argument (vector, callable, object); `wind_from` |
+//! | `signals.rs` | signal names and units; `SIGNAL_UNITS` |
+//! | `aero.rs` | `surface_coefficients` (the core's `aero::coefficients`) |
+//! | `arrays.rs` | vectors, quaternions `(x, y, z, w)` and `[N, k]` arrays in and out |
+//! | `flight.rs` | what `Sim` and `Fleet` share: spawning, trim, teleports, gust seeds |
+//! | `sim.rs` | `Sim` |
+//! | `fleet.rs` | `Fleet`, `OBSERVATION_COLUMNS`, `CONTROL_COLUMNS` |
+//! | `snapshot.rs` | `Snapshot` |
+//! | `pilot.rs` | `Pilot`, pfc-rapier's scripted mission |
+//!
+//! Nothing in the crate is public: Python reaches the classes and functions through pyo3's
+//! registration in the module function below, so rustc reports any item no binding uses.
 //!
 //! Build it with `pip install .` (or `maturin develop`) at the repository root. No Rust panic
-//! reaches Python: each entry point runs under [`error::guard`], which turns a panic into
+//! reaches Python: each entry point runs under `error::guard`, which turns a panic into
 //! `pfc.InternalError`.
 
-pub mod aero;
-pub mod arrays;
-pub mod definition;
-pub mod error;
-pub mod fleet;
-pub mod flight;
-pub mod pilot;
-pub mod signals;
-pub mod sim;
-pub mod snapshot;
-pub mod wind;
+mod aero;
+mod arrays;
+mod definition;
+mod error;
+mod fleet;
+mod flight;
+mod pilot;
+mod signals;
+mod sim;
+mod snapshot;
+mod wind;
 
 use pyo3::prelude::*;
 

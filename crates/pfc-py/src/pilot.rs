@@ -12,7 +12,7 @@ use crate::sim::Sim;
 
 /// The scripted mission pilot.
 #[pyclass(module = "pfc._pfc")]
-pub struct Pilot {
+pub(crate) struct Pilot {
     inner: ScriptedFlight,
 }
 
@@ -70,7 +70,7 @@ impl Pilot {
     ) -> PyResult<Bound<'py, PyDict>> {
         let c = guard(|| {
             let dt = sim.dt_real();
-            let id = sim.aircraft_id(aircraft)?;
+            let id = sim.id(aircraft)?;
             let world = sim.world_mut();
             let c = self.inner.update(world.signals(id)?, dt);
             world.set_controls(id, c)?;

@@ -8,39 +8,29 @@ use pfc_core::signals::{ENGINE_RPM, PROPELLER_ANGLE, SIGNALS, Signals};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
-/// A unit symbol as the Python API spells it (`"1"` is a dimensionless fraction).
-fn symbol(unit: pfc_core::signals::Unit) -> &'static str {
-    unit.symbol()
-}
-
 /// Every signal name of an aircraft with `engines` engines, with its unit, in column order.
-pub fn names_and_units(engines: usize) -> Vec<(String, &'static str)> {
+pub(crate) fn names_and_units(engines: usize) -> Vec<(String, &'static str)> {
     let mut v: Vec<(String, &'static str)> = SIGNALS
         .iter()
-        .map(|s| (s.name().to_string(), symbol(s.unit())))
+        .map(|s| (s.name().to_string(), s.unit().symbol()))
         .collect();
     for i in 1..=engines {
         v.push((
             format!("{}{i}", ENGINE_RPM.name()),
-            symbol(ENGINE_RPM.unit()),
+            ENGINE_RPM.unit().symbol(),
         ));
     }
     for i in 1..=engines {
         v.push((
             format!("{}{i}", PROPELLER_ANGLE.name()),
-            symbol(PROPELLER_ANGLE.unit()),
+            PROPELLER_ANGLE.unit().symbol(),
         ));
     }
     v
 }
 
-/// How many signal columns an aircraft with `engines` engines has.
-pub fn count(engines: usize) -> usize {
-    SIGNALS.len() + 2 * engines
-}
-
-/// Write the signals into `row` in column order (`row.len()` must be [`count`]).
-pub fn fill_row(s: &Signals, row: &mut [f32]) {
+/// Write the signals into `row` in column order (`row` holds one value per name of [`names_and_units`]).
+pub(crate) fn fill_row(s: &Signals, row: &mut [f32]) {
     let fixed = s.values();
     let n = fixed.len();
     row[..n].copy_from_slice(&fixed);
@@ -50,7 +40,7 @@ pub fn fill_row(s: &Signals, row: &mut [f32]) {
 }
 
 /// The signals as a dict name → float.
-pub fn to_dict<'py>(py: Python<'py>, s: &Signals) -> PyResult<Bound<'py, PyDict>> {
+pub(crate) fn to_dict<'py>(py: Python<'py>, s: &Signals) -> PyResult<Bound<'py, PyDict>> {
     let d = PyDict::new(py);
     let mut err = None;
     s.for_each(|spec, engine, v| {
@@ -73,21 +63,24 @@ pub fn to_dict<'py>(py: Python<'py>, s: &Signals) -> PyResult<Bound<'py, PyDict>
 
 /// `pfc.SIGNAL_UNITS`: name → unit for the aircraft-wide signals, plus the per-engine templates
 /// `EngineRPM_n` and `PropellerAngle_n`.
-pub fn units_table<'py>(py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+pub(crate) fn units_table<'py>(py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
     let d = PyDict::new(py);
     for s in SIGNALS {
-        d.set_item(s.name(), symbol(s.unit()))?;
+        d.set_item(s.name(), s.unit().symbol())?;
     }
-    d.set_item(format!("{}n", ENGINE_RPM.name()), symbol(ENGINE_RPM.unit()))?;
+    d.set_item(
+        format!("{}n", ENGINE_RPM.name()),
+        ENGINE_RPM.unit().symbol(),
+    )?;
     d.set_item(
         format!("{}n", PROPELLER_ANGLE.name()),
-        symbol(PROPELLER_ANGLE.unit()),
+        PROPELLER_ANGLE.unit().symbol(),
     )?;
     Ok(d)
 }
 
 /// A dict of this aircraft's signal names → units, in column order.
-pub fn units_dict<'py>(py: Python<'py>, engines: usize) -> PyResult<Bound<'py, PyDict>> {
+pub(crate) fn units_dict<'py>(py: Python<'py>, engines: usize) -> PyResult<Bound<'py, PyDict>> {
     let d = PyDict::new(py);
     for (name, unit) in names_and_units(engines) {
         d.set_item(name, unit)?;

@@ -27,14 +27,14 @@ use crate::snapshot::Snapshot;
 use crate::wind::{self, ErrorSlot, WindArg};
 
 /// From this many steps per call on, `step` releases the interpreter while it works.
-pub const DETACH_MIN_STEPS: u64 = 8;
+pub(crate) const DETACH_MIN_STEPS: u64 = 8;
 
 /// Gives every Sim an identity, so a snapshot is only restored where it belongs.
 static NEXT_UID: AtomicU64 = AtomicU64::new(1);
 
 /// A simulation: a world with a ground and runway, one aircraft or more, and a wind.
 #[pyclass(module = "pfc._pfc")]
-pub struct Sim {
+pub(crate) struct Sim {
     world: Locked<World>,
     entries: Vec<Entry>,
     dt: f32,
@@ -55,7 +55,8 @@ impl Sim {
         world
     }
 
-    fn id(&self, aircraft: i64) -> Result<AircraftId> {
+    /// The id of aircraft index `aircraft`, checked.
+    pub(crate) fn id(&self, aircraft: i64) -> Result<AircraftId> {
         let n = self.entries.len();
         if aircraft >= 0 && (aircraft as usize) < n {
             Ok(AircraftId(aircraft as u32))
@@ -116,11 +117,6 @@ impl Sim {
         self.dt
     }
 
-    /// The id of aircraft index `aircraft`, checked.
-    pub(crate) fn aircraft_id(&self, aircraft: i64) -> Result<AircraftId> {
-        self.id(aircraft)
-    }
-
     /// The world, mutable.
     pub(crate) fn world_mut(&mut self) -> &mut World {
         self.world.get_mut()
@@ -172,10 +168,13 @@ fn surfaces_list<'py>(
 }
 
 /// `(segments [M, 2, 3], colors [M, 4])`, float32.
-pub type LineArrays<'py> = (Bound<'py, PyArray3<f32>>, Bound<'py, PyArray2<f32>>);
+pub(crate) type LineArrays<'py> = (Bound<'py, PyArray3<f32>>, Bound<'py, PyArray2<f32>>);
 
 /// Debug lines as `(segments [M, 2, 3], colors [M, 4])` float32 arrays.
-pub fn lines_to_arrays<'py>(py: Python<'py>, lines: &[DebugLine]) -> PyResult<LineArrays<'py>> {
+pub(crate) fn lines_to_arrays<'py>(
+    py: Python<'py>,
+    lines: &[DebugLine],
+) -> PyResult<LineArrays<'py>> {
     let segs: Vec<Vec<Vec<f32>>> = lines
         .iter()
         .map(|l| vec![l.a.to_vec(), l.b.to_vec()])

@@ -13,7 +13,7 @@ use crate::error::{Error, Result};
 
 /// The exact state of a simulation at one instant.
 #[pyclass(module = "pfc._pfc", frozen)]
-pub struct Snapshot {
+pub(crate) struct Snapshot {
     worlds: Vec<WorldSnapshot>,
     uid: u64,
     aircraft: usize,
@@ -22,13 +22,18 @@ pub struct Snapshot {
 
 impl Snapshot {
     /// A snapshot of one world, of the simulation `uid` with `aircraft` aircraft.
-    pub fn new(world: WorldSnapshot, uid: u64, aircraft: usize) -> Self {
+    pub(crate) fn new(world: WorldSnapshot, uid: u64, aircraft: usize) -> Self {
         Self::many(vec![world], uid, aircraft, Vec::new())
     }
 
     /// A snapshot of several worlds, with `extra` state the owner keeps outside them (a Fleet's
     /// controls).
-    pub fn many(worlds: Vec<WorldSnapshot>, uid: u64, aircraft: usize, extra: Vec<f32>) -> Self {
+    pub(crate) fn many(
+        worlds: Vec<WorldSnapshot>,
+        uid: u64,
+        aircraft: usize,
+        extra: Vec<f32>,
+    ) -> Self {
         Self {
             worlds,
             uid,
@@ -38,22 +43,22 @@ impl Snapshot {
     }
 
     /// The first world.
-    pub fn world(&self) -> &WorldSnapshot {
+    pub(crate) fn world(&self) -> &WorldSnapshot {
         &self.worlds[0]
     }
 
     /// Every world.
-    pub fn worlds(&self) -> &[WorldSnapshot] {
+    pub(crate) fn worlds(&self) -> &[WorldSnapshot] {
         &self.worlds
     }
 
     /// The owner's extra state.
-    pub fn extra(&self) -> &[f32] {
+    pub(crate) fn extra(&self) -> &[f32] {
         &self.extra
     }
 
     /// An error unless this snapshot belongs to `kind` number `uid` with `aircraft` aircraft.
-    pub fn check(&self, kind: &str, uid: u64, aircraft: usize) -> Result<()> {
+    pub(crate) fn check(&self, kind: &str, uid: u64, aircraft: usize) -> Result<()> {
         if self.uid != uid {
             return Err(Error::Snapshot {
                 reason: format!(

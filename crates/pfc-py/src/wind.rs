@@ -19,7 +19,7 @@ use crate::error::{Error, Result};
 
 /// A wind argument, checked.
 #[derive(Debug)]
-pub enum WindArg {
+pub(crate) enum WindArg {
     /// The same vector everywhere, m/s.
     Constant(Vec3),
     /// A Python callable `(position, time) -> vector`.
@@ -28,21 +28,13 @@ pub enum WindArg {
 
 impl WindArg {
     /// Calm air.
-    pub fn calm() -> Self {
+    pub(crate) fn calm() -> Self {
         WindArg::Constant(Vec3::zeros())
     }
 
     /// True when stepping needs the interpreter (the wind is Python code).
-    pub fn is_python(&self) -> bool {
+    pub(crate) fn is_python(&self) -> bool {
         matches!(self, WindArg::Callable(_))
-    }
-
-    /// A copy sharing the same callable.
-    pub fn clone_ref(&self, py: Python<'_>) -> Self {
-        match self {
-            WindArg::Constant(v) => WindArg::Constant(*v),
-            WindArg::Callable(f) => WindArg::Callable(f.clone_ref(py)),
-        }
     }
 }
 
@@ -90,7 +82,7 @@ fn type_name(o: &Bound<'_, PyAny>) -> String {
 }
 
 /// Check a `wind` argument.
-pub fn parse(obj: Option<&Bound<'_, PyAny>>) -> Result<WindArg> {
+pub(crate) fn parse(obj: Option<&Bound<'_, PyAny>>) -> Result<WindArg> {
     let Some(obj) = obj else {
         return Ok(WindArg::calm());
     };
@@ -114,18 +106,18 @@ pub fn parse(obj: Option<&Bound<'_, PyAny>>) -> Result<WindArg> {
 }
 
 /// The first Python error a callable wind raised during a step, kept until the step returns.
-pub type ErrorSlot = Arc<Mutex<Option<PyErr>>>;
+pub(crate) type ErrorSlot = Arc<Mutex<Option<PyErr>>>;
 
 /// A [`WeatherSource`] that calls Python. The interpreter is attached for each read (cheap when
 /// already attached), so this also works from a thread that released it.
-pub struct PyWeather {
+pub(crate) struct PyWeather {
     callable: Py<PyAny>,
     error: ErrorSlot,
 }
 
 impl PyWeather {
     /// A source calling `callable`, parking its errors in `error`.
-    pub fn new(callable: Py<PyAny>, error: ErrorSlot) -> Self {
+    pub(crate) fn new(callable: Py<PyAny>, error: ErrorSlot) -> Self {
         Self { callable, error }
     }
 }
@@ -171,7 +163,11 @@ impl WeatherSource for PyWeather {
 }
 
 /// Build the weather source of a wind argument.
-pub fn source(arg: &WindArg, py: Python<'_>, error: &ErrorSlot) -> Box<dyn WeatherSource + Send> {
+pub(crate) fn source(
+    arg: &WindArg,
+    py: Python<'_>,
+    error: &ErrorSlot,
+) -> Box<dyn WeatherSource + Send> {
     match arg {
         WindArg::Constant(v) => Box::new(ConstantWind(*v)),
         WindArg::Callable(f) => Box::new(PyWeather::new(f.clone_ref(py), error.clone())),
@@ -179,7 +175,7 @@ pub fn source(arg: &WindArg, py: Python<'_>, error: &ErrorSlot) -> Box<dyn Weath
 }
 
 /// Take the error a Python wind parked during a step, if any.
-pub fn take_error(slot: &ErrorSlot) -> Option<PyErr> {
+pub(crate) fn take_error(slot: &ErrorSlot) -> Option<PyErr> {
     slot.lock().ok().and_then(|mut e| e.take())
 }
 
@@ -187,7 +183,7 @@ pub fn take_error(slot: &ErrorSlot) -> Option<PyErr> {
 /// `speed` m/s blowing from compass direction `from_deg` (0 = from −Z "north", 90 = from +X
 /// "east"); a westerly (270) blows toward +X.
 #[pyfunction]
-pub fn wind_from(speed: f64, from_deg: f64) -> PyResult<(f64, f64, f64)> {
+pub(crate) fn wind_from(speed: f64, from_deg: f64) -> PyResult<(f64, f64, f64)> {
     crate::arrays::finite("speed", speed)?;
     crate::arrays::finite("from_deg", from_deg)?;
     let w = ConstantWind::from_direction(speed as Real, from_deg as Real).0;
