@@ -69,52 +69,20 @@ _WindLike = Union[
 # Errors
 # ---------------------------------------------------------------------------------------------
 
-class PfcError(Exception):
-    """Base class of every error pfc raises."""
-
-class DefinitionError(PfcError, ValueError):
-    """An aircraft definition that cannot fly."""
-
-    path: str
-    reason: str
-    file: str | None
-
-class PresetError(PfcError, LookupError):
-    """An unknown preset name."""
-
-    name: str
-    valid: tuple[str, ...]
-
-class AircraftFileError(PfcError, OSError):
-    """An aircraft file that cannot be read."""
-
-    file: str
-
-class ArgumentError(PfcError, ValueError):
-    """A bad argument value."""
-
-    argument: str
-
-class ShapeError(ArgumentError):
-    """An array of the wrong shape or dtype."""
-
-    expected: str
-    got: str
-
-class AircraftIndexError(ArgumentError, IndexError):
-    """No aircraft with that index."""
-
-class WindError(PfcError, ValueError):
-    """A bad wind argument or a wind callable that returned something other than 3 floats."""
-
-class SnapshotError(PfcError, ValueError):
-    """A snapshot that does not fit this simulation."""
-
-class TrimError(PfcError, RuntimeError):
-    """No trimmed level flight found."""
-
-class InternalError(PfcError, RuntimeError):
-    """A bug in pfc: a caught Rust panic."""
+# The classes are defined in pfc.errors; the native module re-exports them.
+from pfc.errors import (
+    PfcError as PfcError,
+    DefinitionError as DefinitionError,
+    PresetError as PresetError,
+    AircraftFileError as AircraftFileError,
+    ArgumentError as ArgumentError,
+    ShapeError as ShapeError,
+    AircraftIndexError as AircraftIndexError,
+    WindError as WindError,
+    SnapshotError as SnapshotError,
+    TrimError as TrimError,
+    InternalError as InternalError,
+)
 
 # ---------------------------------------------------------------------------------------------
 # Functions

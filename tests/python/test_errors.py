@@ -259,3 +259,37 @@ def test_nothing_crashes_on_a_broken_state() -> None:
     sim.step(10)
     assert all(math.isfinite(v) for v in sim.signals.values())
     assert np.all(np.isfinite(sim.state["position"]))
+
+
+def test_every_error_class_is_defined_once_and_reachable() -> None:
+    import pfc._pfc
+    import pfc.errors
+
+    assert pfc.errors.__all__[0] == "PfcError" and len(pfc.errors.__all__) == 11
+    for name in pfc.errors.__all__:
+        cls = getattr(pfc.errors, name)
+        assert getattr(pfc, name) is cls and getattr(pfc._pfc, name) is cls
+        assert name in pfc.__all__ and name in pfc._pfc.__all__
+        assert cls.__doc__ and cls.__module__ == "pfc"
+    assert {cls.__name__ for cls in SUBCLASSES} == set(pfc.errors.__all__) - {"PfcError"}
+
+
+def test_the_rust_error_enum_maps_onto_every_class() -> None:
+    import pfc._pfc
+    import pfc.errors
+
+    mapping = pfc._pfc._ERROR_CLASSES  # type: ignore[attr-defined]
+    assert mapping == {
+        "Definition": "DefinitionError",
+        "Preset": "PresetError",
+        "File": "AircraftFileError",
+        "Argument": "ArgumentError",
+        "Shape": "ShapeError",
+        "AircraftIndex": "AircraftIndexError",
+        "Wind": "WindError",
+        "Snapshot": "SnapshotError",
+        "Trim": "TrimError",
+        "Internal": "InternalError",
+    }
+    # Every class but the base is raised by exactly one Rust variant.
+    assert sorted(mapping.values()) == sorted(set(pfc.errors.__all__) - {"PfcError"})

@@ -1,33 +1,19 @@
 //! The exception tree: every Rust error becomes one Python exception, mapped in one `match`.
 //!
-//! ```text
-//! PfcError(Exception)
-//! ├── DefinitionError(PfcError, ValueError)    .path .reason .file   a definition that cannot fly
-//! ├── PresetError(PfcError, LookupError)       .name .valid          an unknown preset name
-//! ├── AircraftFileError(PfcError, OSError)     .file                 an unreadable aircraft file
-//! ├── ArgumentError(PfcError, ValueError)      .argument             a bad argument value
-//! │   ├── ShapeError(ArgumentError)            .expected .got        wrong array shape or dtype
-//! │   └── AircraftIndexError(ArgumentError, IndexError)              no aircraft with that index
-//! ├── WindError(PfcError, ValueError)                                a bad wind or wind callable
-//! ├── SnapshotError(PfcError, ValueError)                            a snapshot of another sim
-//! ├── TrimError(PfcError, RuntimeError)                              no trimmed flight found
-//! └── InternalError(PfcError, RuntimeError)                          a bug: a caught Rust panic
-//! ```
-//!
-//! The classes are built with `type(name, bases, namespace)` when the module loads, because pyo3's
-//! `create_exception!` takes one base and the tree needs two (`DefinitionError` is also a
-//! `ValueError`, so `except ValueError` keeps working). [`Error`] is the Rust side; `From<Error> for
-//! PyErr` is the one place that turns it into an exception, and it matches every variant, so a new
-//! variant cannot be forgotten. No Rust panic crosses into Python: [`guard`] catches it and raises
-//! `InternalError`.
+//! The classes are defined once, in the pure-Python module `python/pfc/errors.py`: the tree,
+//! each class's attributes and docstring. (Python, because pyo3's `create_exception!` takes one
+//! base and the tree needs two, so that `except ValueError` keeps working.) This module imports
+//! it when the native module loads and re-exports its classes. [`Error`] is the Rust side;
+//! `From<Error> for PyErr` is the one place that turns it into an exception, through matches
+//! without a `_` arm, so a new variant cannot be forgotten. No Rust panic crosses into Python:
+//! [`guard`] catches it and raises `InternalError`.
 
 use std::panic::{AssertUnwindSafe, catch_unwind};
 
 use pfc_core::aircraft::DefinitionError as CoreDefinitionError;
-use pyo3::exceptions::PyException;
 use pyo3::prelude::*;
 use pyo3::sync::PyOnceLock;
-use pyo3::types::{PyDict, PyTuple, PyType};
+use pyo3::types::{PyDict, PyTuple};
 
 /// Everything that can go wrong in a binding call.
 #[derive(Debug, Clone, PartialEq)]
@@ -219,227 +205,146 @@ impl From<pfc_rapier::Error> for Error {
     }
 }
 
-/// The exception classes, created once per interpreter.
-pub(crate) struct Classes {
-    pub(crate) pfc: Py<PyType>,
-    pub(crate) definition: Py<PyType>,
-    pub(crate) preset: Py<PyType>,
-    pub(crate) file: Py<PyType>,
-    pub(crate) argument: Py<PyType>,
-    pub(crate) shape: Py<PyType>,
-    pub(crate) aircraft_index: Py<PyType>,
-    pub(crate) wind: Py<PyType>,
-    pub(crate) snapshot: Py<PyType>,
-    pub(crate) trim: Py<PyType>,
-    pub(crate) internal: Py<PyType>,
+/// The Python module that defines the exception classes.
+const ERRORS_MODULE: &str = "pfc.errors";
+
+/// `pfc.errors`, imported once per interpreter.
+static MODULE: PyOnceLock<Py<PyModule>> = PyOnceLock::new();
+
+fn errors_module(py: Python<'_>) -> PyResult<&Bound<'_, PyModule>> {
+    MODULE
+        .get_or_try_init(py, || Ok(py.import(ERRORS_MODULE)?.unbind()))
+        .map(|m| m.bind(py))
 }
 
-static CLASSES: PyOnceLock<Classes> = PyOnceLock::new();
-
-/// `type(name, bases, {"__module__": "pfc", "__doc__": doc, attr: default, ...})`.
-fn make_class<'py>(
-    py: Python<'py>,
-    name: &str,
-    doc: &str,
-    bases: &[Bound<'py, PyAny>],
-    attrs: &[(&str, Bound<'py, PyAny>)],
-) -> PyResult<Py<PyType>> {
-    let ns = PyDict::new(py);
-    ns.set_item("__module__", "pfc")?;
-    ns.set_item("__doc__", doc)?;
-    for (k, v) in attrs {
-        ns.set_item(*k, v)?;
-    }
-    let builtins = py.import("builtins")?;
-    let t = builtins
-        .getattr("type")?
-        .call1((name, PyTuple::new(py, bases)?, ns))?;
-    Ok(t.cast_into::<PyType>()?.unbind())
-}
-
-fn build(py: Python<'_>) -> PyResult<Classes> {
-    let b = py.import("builtins")?;
-    let value_error = b.getattr("ValueError")?;
-    let lookup_error = b.getattr("LookupError")?;
-    let os_error = b.getattr("OSError")?;
-    let index_error = b.getattr("IndexError")?;
-    let runtime_error = b.getattr("RuntimeError")?;
-    let none = py.None().into_bound(py);
-    let empty = PyTuple::empty(py).into_any();
-    let s = |x: &str| x.into_pyobject(py).map(|v| v.into_any());
-
-    let pfc = make_class(
-        py,
-        "PfcError",
-        "Base class of every error pfc raises.",
-        &[py.get_type::<PyException>().into_any()],
-        &[],
-    )?;
-    let pfc_b = pfc.bind(py).clone().into_any();
-    let definition = make_class(
-        py,
-        "DefinitionError",
-        "An aircraft definition that cannot fly. `path` names the field (e.g. `surfaces[3].chord`), \
-         `reason` says what is wrong, `file` is the TOML file it came from (or None).",
-        &[pfc_b.clone(), value_error.clone()],
-        &[("path", s("")?), ("reason", s("")?), ("file", none.clone())],
-    )?;
-    let preset = make_class(
-        py,
-        "PresetError",
-        "An unknown preset name. `name` is the name asked for, `valid` the presets that exist.",
-        &[pfc_b.clone(), lookup_error],
-        &[("name", s("")?), ("valid", empty.clone())],
-    )?;
-    let file = make_class(
-        py,
-        "AircraftFileError",
-        "An aircraft file that cannot be read; `file` is the file.",
-        &[pfc_b.clone(), os_error],
-        &[("file", s("")?)],
-    )?;
-    let argument = make_class(
-        py,
-        "ArgumentError",
-        "A bad argument value; `argument` names the argument.",
-        &[pfc_b.clone(), value_error.clone()],
-        &[("argument", s("")?)],
-    )?;
-    let argument_b = argument.bind(py).clone().into_any();
-    let shape = make_class(
-        py,
-        "ShapeError",
-        "An array of the wrong shape or dtype; `expected` and `got` describe both.",
-        std::slice::from_ref(&argument_b),
-        &[("expected", s("")?), ("got", s("")?)],
-    )?;
-    let aircraft_index = make_class(
-        py,
-        "AircraftIndexError",
-        "No aircraft with that index in this simulation.",
-        &[argument_b, index_error],
-        &[],
-    )?;
-    let wind = make_class(
-        py,
-        "WindError",
-        "A bad wind argument, or a wind callable that returned something other than 3 finite floats.",
-        &[pfc_b.clone(), value_error.clone()],
-        &[],
-    )?;
-    let snapshot = make_class(
-        py,
-        "SnapshotError",
-        "A snapshot that does not fit this simulation.",
-        &[pfc_b.clone(), value_error],
-        &[],
-    )?;
-    let trim = make_class(
-        py,
-        "TrimError",
-        "No trimmed level flight found at the requested airspeed and altitude.",
-        &[pfc_b.clone(), runtime_error.clone()],
-        &[],
-    )?;
-    let internal = make_class(
-        py,
-        "InternalError",
-        "A bug in pfc: a Rust panic caught before it could reach Python.",
-        &[pfc_b, runtime_error],
-        &[],
-    )?;
-    Ok(Classes {
-        pfc,
-        definition,
-        preset,
-        file,
-        argument,
-        shape,
-        aircraft_index,
-        wind,
-        snapshot,
-        trim,
-        internal,
-    })
-}
-
-/// The exception classes of this interpreter.
-pub(crate) fn classes(py: Python<'_>) -> PyResult<&Classes> {
-    CLASSES.get_or_try_init(py, || build(py))
-}
-
-/// Put the classes in the module.
+/// Put every class of `pfc.errors` (its `__all__`) in the native module too, so that
+/// `pfc._pfc.PfcError is pfc.PfcError`, and `_ERROR_CLASSES`: Rust variant name → class name, for
+/// tests/python/test_errors.py to check the mapping against the module.
 pub(crate) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
-    let c = classes(m.py())?;
-    for t in [
-        &c.pfc,
-        &c.definition,
-        &c.preset,
-        &c.file,
-        &c.argument,
-        &c.shape,
-        &c.aircraft_index,
-        &c.wind,
-        &c.snapshot,
-        &c.trim,
-        &c.internal,
-    ] {
-        let t = t.bind(m.py());
-        m.add(t.name()?, t)?;
+    let py = m.py();
+    let errors = errors_module(py)?;
+    let names: Vec<String> = errors.getattr("__all__")?.extract()?;
+    for name in names {
+        m.add(name.as_str(), errors.getattr(name.as_str())?)?;
     }
+    let mapping = PyDict::new(py);
+    for e in Error::one_of_each() {
+        mapping.set_item(e.variant_name(), e.class_name())?;
+    }
+    // `setattr`, not `add`: a private name, not part of `__all__`.
+    m.setattr("_ERROR_CLASSES", mapping)?;
     Ok(())
 }
 
-fn raise(py: Python<'_>, e: &Error) -> PyResult<PyErr> {
-    let c = classes(py)?;
-    let msg = e.message();
-    let (class, attrs): (&Py<PyType>, Vec<(&str, Bound<'_, PyAny>)>) = match e {
-        Error::Definition { path, reason, file } => (
-            &c.definition,
-            vec![
+impl Error {
+    /// The name of the class in `pfc.errors` that this error raises. The `match` has no `_` arm: a
+    /// new variant does not compile until it has a class.
+    fn class_name(&self) -> &'static str {
+        match self {
+            Error::Definition { .. } => "DefinitionError",
+            Error::Preset { .. } => "PresetError",
+            Error::File { .. } => "AircraftFileError",
+            Error::Argument { .. } => "ArgumentError",
+            Error::Shape { .. } => "ShapeError",
+            Error::AircraftIndex { .. } => "AircraftIndexError",
+            Error::Wind { .. } => "WindError",
+            Error::Snapshot { .. } => "SnapshotError",
+            Error::Trim { .. } => "TrimError",
+            Error::Internal { .. } => "InternalError",
+        }
+    }
+
+    /// The variant's name, as `_ERROR_CLASSES` shows it.
+    fn variant_name(&self) -> &'static str {
+        match self {
+            Error::Definition { .. } => "Definition",
+            Error::Preset { .. } => "Preset",
+            Error::File { .. } => "File",
+            Error::Argument { .. } => "Argument",
+            Error::Shape { .. } => "Shape",
+            Error::AircraftIndex { .. } => "AircraftIndex",
+            Error::Wind { .. } => "Wind",
+            Error::Snapshot { .. } => "Snapshot",
+            Error::Trim { .. } => "Trim",
+            Error::Internal { .. } => "Internal",
+        }
+    }
+
+    /// One error of each variant (for `_ERROR_CLASSES`). The Python test checks that every class
+    /// of `pfc.errors` but `PfcError` is raised by one of them, so a class without a variant, or a
+    /// variant missing here, fails the test.
+    fn one_of_each() -> [Error; 10] {
+        let s = String::new;
+        [
+            Error::Definition {
+                path: s(),
+                reason: s(),
+                file: None,
+            },
+            Error::Preset {
+                name: s(),
+                valid: Vec::new(),
+            },
+            Error::File {
+                argument: s(),
+                filename: s(),
+                reason: s(),
+            },
+            Error::argument("", ""),
+            Error::shape("", "", ""),
+            Error::AircraftIndex {
+                index: 0,
+                count: None,
+            },
+            Error::Wind { reason: s() },
+            Error::Snapshot { reason: s() },
+            Error::Trim { reason: s() },
+            Error::Internal { reason: s() },
+        ]
+    }
+
+    /// The attributes the raised exception carries besides its message.
+    fn attributes<'py>(&self, py: Python<'py>) -> PyResult<Vec<(&'static str, Bound<'py, PyAny>)>> {
+        Ok(match self {
+            Error::Definition { path, reason, file } => vec![
                 ("path", path.into_pyobject(py)?.into_any()),
                 ("reason", reason.into_pyobject(py)?.into_any()),
                 ("file", file.clone().into_pyobject(py)?.into_any()),
             ],
-        ),
-        Error::Preset { name, valid } => (
-            &c.preset,
-            vec![
+            Error::Preset { name, valid } => vec![
                 ("name", name.into_pyobject(py)?.into_any()),
                 ("valid", PyTuple::new(py, valid)?.into_any()),
             ],
-        ),
-        Error::File { filename, .. } => (
-            &c.file,
-            vec![("file", filename.into_pyobject(py)?.into_any())],
-        ),
-        Error::Argument { argument, .. } => (
-            &c.argument,
-            vec![("argument", argument.into_pyobject(py)?.into_any())],
-        ),
-        Error::Shape {
-            argument,
-            expected,
-            got,
-        } => (
-            &c.shape,
-            vec![
+            Error::File { filename, .. } => {
+                vec![("file", filename.into_pyobject(py)?.into_any())]
+            }
+            Error::Argument { argument, .. } => {
+                vec![("argument", argument.into_pyobject(py)?.into_any())]
+            }
+            Error::Shape {
+                argument,
+                expected,
+                got,
+            } => vec![
                 ("argument", argument.into_pyobject(py)?.into_any()),
                 ("expected", expected.into_pyobject(py)?.into_any()),
                 ("got", got.into_pyobject(py)?.into_any()),
             ],
-        ),
-        Error::AircraftIndex { .. } => (
-            &c.aircraft_index,
-            vec![("argument", "aircraft".into_pyobject(py)?.into_any())],
-        ),
-        Error::Wind { .. } => (&c.wind, vec![]),
-        Error::Snapshot { .. } => (&c.snapshot, vec![]),
-        Error::Trim { .. } => (&c.trim, vec![]),
-        Error::Internal { .. } => (&c.internal, vec![]),
-    };
-    let exc = class.bind(py).call1((msg,))?;
-    for (k, v) in attrs {
+            Error::AircraftIndex { .. } => {
+                vec![("argument", "aircraft".into_pyobject(py)?.into_any())]
+            }
+            Error::Wind { .. }
+            | Error::Snapshot { .. }
+            | Error::Trim { .. }
+            | Error::Internal { .. } => vec![],
+        })
+    }
+}
+
+fn raise(py: Python<'_>, e: &Error) -> PyResult<PyErr> {
+    let class = errors_module(py)?.getattr(e.class_name())?;
+    let exc = class.call1((e.message(),))?;
+    for (k, v) in e.attributes(py)? {
         exc.setattr(k, v)?;
     }
     Ok(PyErr::from_value(exc))
