@@ -5,6 +5,7 @@ from __future__ import annotations
 import subprocess
 import sys
 
+import numpy as np
 import pytest
 
 pytest.importorskip("mypy")
@@ -26,3 +27,37 @@ def test_public_names() -> None:
     assert sorted(pfc.__all__) == sorted(n for n in pfc._pfc.__all__)
     for name in pfc.__all__:
         assert getattr(pfc, name) is getattr(pfc._pfc, name)
+
+
+def test_returned_dicts_have_exactly_the_typed_dicts_keys() -> None:
+    import pfc
+    from pfc.types import Controls, Health, State, Surface, Trim
+
+    for td in (Controls, Health, State, Surface, Trim):
+        assert td.__required_keys__ == frozenset(td.__annotations__), td
+        assert td.__optional_keys__ == frozenset(), td
+    sim = pfc.Sim()
+    trim = sim.trim(airspeed=50.0, altitude=1000.0)
+    assert set(trim) == Trim.__required_keys__
+    assert len(Trim.__required_keys__) == 15
+    assert set(pfc.Fleet(n=2).trim()) == Trim.__required_keys__
+    assert set(sim.get_health()) == Health.__required_keys__ == {"hull", "destroyed", "failed_engines"}
+    sim.step()
+    surfaces = sim.surfaces
+    assert len(surfaces) > 0
+    for s in surfaces:
+        assert set(s) == Surface.__required_keys__
+    assert len(Surface.__required_keys__) == 10
+    assert set(sim.controls) == Controls.__required_keys__ == set(pfc.CONTROL_COLUMNS)
+    assert set(sim.state) == State.__required_keys__
+    assert set(pfc.Pilot().fly(sim)) == Controls.__required_keys__
+
+
+def test_trim_force_aliases_are_the_same_numbers() -> None:
+    import pfc
+
+    t = pfc.Sim().trim(airspeed=50.0, altitude=1000.0)
+    assert t["thrust"] == t["thrust_n"] and t["drag"] == t["drag_n"] and t["lift"] == t["lift_n"]
+    # lift_to_drag is the float32 quotient of the two forces.
+    assert t["thrust"] > 0.0
+    assert np.float32(t["lift"]) / np.float32(t["drag"]) == np.float32(t["lift_to_drag"])

@@ -181,7 +181,7 @@ pub(crate) fn restart_smoothing(state: &mut State) {
     state.g_load = 1.0;
 }
 
-/// The trim as the dict `Sim.trim` returns.
+/// The trim as the dict `Sim.trim` returns (the keys of `pfc.types.Trim`).
 pub(crate) fn trim_dict<'py>(py: Python<'py>, t: &Trim) -> PyResult<Bound<'py, PyDict>> {
     let d = PyDict::new(py);
     d.set_item("throttle", t.throttle as f64)?;
@@ -192,6 +192,10 @@ pub(crate) fn trim_dict<'py>(py: Python<'py>, t: &Trim) -> PyResult<Bound<'py, P
     d.set_item("rpm", t.rpm as f64)?;
     d.set_item("airspeed", t.airspeed_ms as f64)?;
     d.set_item("altitude", t.altitude_m as f64)?;
+    d.set_item("thrust", t.thrust_n as f64)?;
+    d.set_item("drag", t.drag_n as f64)?;
+    d.set_item("lift", t.lift_n as f64)?;
+    // The older names of the same three forces, kept as aliases.
     d.set_item("thrust_n", t.thrust_n as f64)?;
     d.set_item("drag_n", t.drag_n as f64)?;
     d.set_item("lift_n", t.lift_n as f64)?;

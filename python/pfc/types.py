@@ -1,0 +1,84 @@
+"""The shapes of the dicts pfc returns, as ``TypedDict``s for type checkers.
+
+At run time the results are plain dicts; these classes name every key and its unit, and the stub
+``pfc/_pfc.pyi`` uses them as return types. ``tests/python/test_typing.py`` checks that the dicts
+the native module returns have exactly these keys.
+
+>>> import pfc
+>>> from pfc.types import Trim
+>>> t: Trim = pfc.Sim().trim()
+>>> sorted(t) == sorted(Trim.__required_keys__)
+True
+"""
+
+from __future__ import annotations
+
+from typing import List, TypedDict
+
+import numpy as np
+import numpy.typing as npt
+
+__all__ = ["Controls", "Health", "State", "Surface", "Trim"]
+
+
+class Trim(TypedDict):
+    """``Sim.trim()`` and ``Fleet.trim()``: trimmed level flight at one airspeed and altitude."""
+
+    throttle: float  # throttle control input, 0..1
+    pitch: float  # pitch control input, -1..1 (positive: stick back, elevator up)
+    alpha_deg: float  # angle of attack, deg
+    pitch_deg: float  # pitch attitude, deg
+    elevator_deg: float  # elevator deflection, deg
+    rpm: float  # engine speed, rev/min
+    airspeed: float  # true airspeed, m/s
+    altitude: float  # altitude (world height; the runway is at 0), m
+    thrust: float  # total thrust, N
+    drag: float  # total drag, N
+    lift: float  # total lift, N
+    thrust_n: float  # the same as ``thrust``, N (older name, kept as an alias)
+    drag_n: float  # the same as ``drag``, N (older name, kept as an alias)
+    lift_n: float  # the same as ``lift``, N (older name, kept as an alias)
+    lift_to_drag: float  # lift / drag, dimensionless
+
+
+class Health(TypedDict):
+    """``Sim.get_health()``: the damage inputs of one aircraft."""
+
+    hull: float  # hull health, 0 (wrecked) to 1 (undamaged); scales thrust, dimensionless
+    destroyed: bool  # destroyed: no thrust, RPM 0
+    failed_engines: List[int]  # the failed engines' numbers, 1..n as in ``EngineRPM_n``
+
+
+class Surface(TypedDict):
+    """One entry of ``Sim.surfaces``: one panel of one aircraft after the last step."""
+
+    name: str  # the surface's name in the definition (both panels of a mirrored pair share it)
+    mirrored: bool  # True for the reflected twin of a mirrored surface
+    alpha_deg: float  # local angle of attack, deg
+    deflection_deg: float  # control deflection, deg
+    cl: float  # lift coefficient, dimensionless
+    cd: float  # drag coefficient, dimensionless
+    cm: float  # pitching-moment coefficient, dimensionless
+    airspeed: float  # local airspeed, m/s
+    force: npt.NDArray[np.float64]  # aerodynamic force, N, world frame, shape (3,)
+    point: npt.NDArray[np.float64]  # where it acts, m, world frame, shape (3,)
+
+
+class Controls(TypedDict):
+    """``Sim.controls``, ``Sim.get_controls()`` and ``Pilot.fly()``: the commands in force."""
+
+    pitch: float  # pitch, -1 (nose down) to +1 (nose up)
+    roll: float  # roll, -1 (left) to +1 (right)
+    yaw: float  # yaw, -1 (left) to +1 (right)
+    throttle: float  # throttle, 0 (idle) to 1 (full)
+    flaps: float  # flap lever, 0 (up) to 1 (fully down)
+
+
+class State(TypedDict):
+    """``Sim.state`` and ``Sim.get_state()``: the body state of one aircraft, world frame."""
+
+    position: npt.NDArray[np.float64]  # m, shape (3,)
+    velocity: npt.NDArray[np.float64]  # m/s, shape (3,)
+    attitude: npt.NDArray[np.float64]  # quaternion (x, y, z, w), body to world, shape (4,)
+    angular_velocity: npt.NDArray[np.float64]  # rad/s, shape (3,)
+    wind: npt.NDArray[np.float64]  # the wind at the aircraft, m/s, shape (3,)
