@@ -189,3 +189,40 @@ def test_two_sims_in_two_threads_agree_with_serial() -> None:
         t.join()
     for a, b in zip(serial, parallel):
         np.testing.assert_array_equal(a.state["position"], b.state["position"])
+
+
+def test_snapshot_refuses_non_finite_controls() -> None:
+    fleet = pfc.Fleet(n=3)
+    fleet.controls[2, 3] = np.inf
+    with pytest.raises(pfc.SnapshotError) as e:
+        fleet.snapshot()
+    assert str(e.value) == (
+        "snapshot: cannot save the controls in force: aircraft 2's throttle (controls[2, 3]) is "
+        "inf; set it to a finite value first"
+    )
+    fleet.controls[2, 3] = 0.5
+    snap = fleet.snapshot()
+    fleet.controls[:] = 0.25
+    fleet.restore(snap)
+    assert fleet.controls[2, 3] == 0.5
+    assert fleet.controls[0, 3] == 0.0 and fleet.controls[2, 0] == 0.0
+
+
+def test_rejected_reset_changes_nothing() -> None:
+    fleet = pfc.Fleet(n=3, seed=5)
+    fleet.trim(airspeed=50.0, altitude=1000.0)
+    fleet.step(n=12)
+    obs = fleet.observations.copy()
+    controls = fleet.controls.copy()
+    with pytest.raises(pfc.AircraftIndexError):
+        fleet.reset(indices=[0, 7], seed=9)
+    assert fleet.seed == 5
+    assert np.array_equal(fleet.observations, obs)
+    assert np.array_equal(fleet.controls, controls)
+    with pytest.raises(pfc.ArgumentError, match="^seed"):
+        fleet.reset(indices=[0], seed=-1)
+    assert fleet.seed == 5 and np.array_equal(fleet.observations, obs)
+    # Still in flight near 1000 m, none of them sent back to the runway.
+    assert np.all(fleet.observations[:, 1] > 990.0)
+    fleet.reset(indices=[0], seed=9)
+    assert fleet.seed == 9 and fleet.observations[0, 1] < 5.0 and fleet.observations[1, 1] > 990.0

@@ -25,10 +25,13 @@ pub(crate) fn preset_names() -> Vec<String> {
         .collect()
 }
 
-/// A preset's definition, or `None` when no preset has that name.
-fn preset(name: &str) -> Option<AircraftDef> {
-    let text = pfc_rapier::presets::source(name)?;
-    from_toml_text(text, Some(&format!("{name}.toml"))).ok()
+/// A preset's definition, or `None` when no preset has that name. A preset that does not parse
+/// (a bug in the wheel) is an error, not "no such preset".
+fn preset(name: &str) -> Result<Option<AircraftDef>> {
+    match pfc_rapier::presets::source(name) {
+        Some(text) => from_toml_text(text, Some(&format!("{name}.toml"))).map(Some),
+        None => Ok(None),
+    }
 }
 
 /// Turn a Python value into a TOML value; `path` names it in errors.
@@ -160,7 +163,7 @@ fn from_file(path: PathBuf) -> Result<AircraftDef> {
 }
 
 fn from_name(name: &str) -> Result<AircraftDef> {
-    if let Some(def) = preset(name) {
+    if let Some(def) = preset(name)? {
         return Ok(def);
     }
     let looks_like_path = name.ends_with(".toml")
@@ -211,7 +214,7 @@ pub(crate) fn aircraft(
         .cast::<PyString>()
         .ok()
         .map(|s| s.to_string())
-        .filter(|s| preset(s).is_none())
+        .filter(|s| pfc_rapier::presets::source(s).is_none())
         .or_else(|| {
             obj.extract::<PathBuf>()
                 .ok()

@@ -98,7 +98,7 @@ impl Chunk {
     }
 
     /// Apply this chunk's rows of `controls`, step `n` times, write its rows of `obs` and `sig`.
-    fn run(&mut self, controls: &[f32], obs: &mut [f32], sig: &mut [f32], n: u64) {
+    fn run(&mut self, controls: &[f32], obs: &mut [f32], sig: &mut [f32], n: u64) -> Result<()> {
         for (j, id) in self.ids() {
             let c = &controls[j * CTRL..(j + 1) * CTRL];
             let inputs = ControlInputs {
@@ -108,30 +108,30 @@ impl Chunk {
                 throttle: c[3],
                 flaps: c[4],
             };
-            // The ids are the world's own, so this cannot fail.
-            let _ = self.world.set_controls(id, inputs);
+            self.world.set_controls(id, inputs)?;
         }
         for _ in 0..n {
             self.world.step();
         }
-        self.write(obs, sig);
+        self.write(obs, sig)
     }
 
     /// Write this chunk's rows of `obs` and `sig`.
-    fn write(&self, obs: &mut [f32], sig: &mut [f32]) {
+    fn write(&self, obs: &mut [f32], sig: &mut [f32]) -> Result<()> {
         let s_cols = sig.len() / self.count.max(1);
         for (j, id) in self.ids() {
-            if let Ok(b) = self.world.body_state(id) {
-                let q = arrays::quat_xyzw(&b.orientation);
-                let (p, v, w) = (b.position, b.linear_velocity, b.angular_velocity);
-                obs[j * OBS..(j + 1) * OBS].copy_from_slice(&[
-                    p.x, p.y, p.z, v.x, v.y, v.z, q[0], q[1], q[2], q[3], w.x, w.y, w.z,
-                ]);
-            }
-            if let Ok(s) = self.world.signals(id) {
-                signals::fill_row(s, &mut sig[j * s_cols..(j + 1) * s_cols]);
-            }
+            let b = self.world.body_state(id)?;
+            let q = arrays::quat_xyzw(&b.orientation);
+            let (p, v, w) = (b.position, b.linear_velocity, b.angular_velocity);
+            obs[j * OBS..(j + 1) * OBS].copy_from_slice(&[
+                p.x, p.y, p.z, v.x, v.y, v.z, q[0], q[1], q[2], q[3], w.x, w.y, w.z,
+            ]);
+            signals::fill_row(
+                self.world.signals(id)?,
+                &mut sig[j * s_cols..(j + 1) * s_cols],
+            );
         }
+        Ok(())
     }
 }
 
@@ -219,7 +219,7 @@ impl Fleet {
             c.write(
                 &mut o[c.first * OBS..(c.first + c.count) * OBS],
                 &mut s[c.first * s_cols..(c.first + c.count) * s_cols],
-            );
+            )?;
         }
         Ok(())
     }
@@ -271,13 +271,6 @@ impl Fleet {
         Ok(())
     }
 
-    /// The controls array, checked finite.
-    fn check_controls(&self, py: Python<'_>) -> Result<Vec<f32>> {
-        let mut v = Vec::new();
-        self.copy_controls(py, &mut v, false)?;
-        Ok(v)
-    }
-
     /// Fleet indices from an `indices` argument (all when `None`).
     fn indices(&self, indices: Option<&Bound<'_, PyAny>>) -> Result<Vec<usize>> {
         let Some(obj) = indices else {
@@ -305,7 +298,13 @@ impl Fleet {
             .collect()
     }
 
-    fn run_parallel(&mut self, controls: &[f32], obs: &mut [f32], sig: &mut [f32], n: u64) {
+    fn run_parallel(
+        &mut self,
+        controls: &[f32],
+        obs: &mut [f32],
+        sig: &mut [f32],
+        n: u64,
+    ) -> Result<()> {
         let s_cols = self.signal_columns.len();
         let chunks = self.chunks.get_mut();
         let mut work: Vec<Work<'_>> = Vec::new();
@@ -320,7 +319,7 @@ impl Fleet {
         }
         let job = move || {
             work.into_par_iter()
-                .for_each(|(chunk, c, o, s)| chunk.run(c, o, s, n));
+                .try_for_each(|(chunk, c, o, s)| chunk.run(c, o, s, n))
         };
         match &self.pool {
             Some(p) => p.install(job),
@@ -454,12 +453,7 @@ impl Fleet {
         let mut sig_rw = sig.readwrite();
         let o = obs_rw.as_slice_mut()?;
         let s = sig_rw.as_slice_mut()?;
-        let done = py.detach(|| {
-            guard(|| {
-                self.run_parallel(&ctrl, o, s, n as u64);
-                Ok(())
-            })
-        });
+        let done = py.detach(|| guard(|| self.run_parallel(&ctrl, o, s, n as u64)));
         self.ctrl_buf = ctrl;
         Ok(done?)
     }
@@ -509,10 +503,12 @@ impl Fleet {
         indices: Option<&Bound<'_, PyAny>>,
         seed: Option<i128>,
     ) -> PyResult<()> {
-        if let Some(s) = seed {
-            self.seed = flight::seed_arg(s)?;
-        }
+        // Everything is checked before anything changes: a rejected call leaves the Fleet as it was.
+        let new_seed = seed.map(flight::seed_arg).transpose()?;
         let which = self.indices(indices)?;
+        if let Some(s) = new_seed {
+            self.seed = s;
+        }
         guard(|| {
             if indices.is_none() {
                 let chunks = self.build();
@@ -611,9 +607,23 @@ impl Fleet {
         self.refresh(py)
     }
 
-    /// The exact state of every aircraft and the controls, for `restore`.
+    /// The exact state of every aircraft and the controls, for `restore`. The controls in force
+    /// must be finite (`restore` puts them back and the next step would refuse them).
     fn snapshot(&self, py: Python<'_>) -> PyResult<Snapshot> {
-        let extra = self.check_controls(py).unwrap_or_default();
+        let mut controls = Vec::new();
+        self.copy_controls(py, &mut controls, true)?;
+        if let Some(k) = controls.iter().position(|v| !v.is_finite()) {
+            let (i, c) = (k / CTRL, k % CTRL);
+            return Err(Error::Snapshot {
+                reason: format!(
+                    "cannot save the controls in force: aircraft {i}'s {} (controls[{i}, {c}]) \
+                     is {}; set it to a finite value first",
+                    CONTROL_COLUMNS[c],
+                    arrays::py_float(f64::from(controls[k]))
+                ),
+            }
+            .into());
+        }
         Ok(guard(|| {
             let worlds = self
                 .chunks
@@ -621,7 +631,7 @@ impl Fleet {
                 .iter()
                 .map(|c| c.world.snapshot())
                 .collect();
-            Ok(Snapshot::many(worlds, self.uid, self.n, extra))
+            Ok(Snapshot::many(worlds, self.uid, self.n, controls))
         })?)
     }
 
@@ -630,9 +640,9 @@ impl Fleet {
         guard(|| {
             snapshot.check("Fleet", self.uid, self.n)?;
             let chunks = self.chunks.get_mut();
-            if snapshot.worlds().len() != chunks.len() {
+            if snapshot.worlds().len() != chunks.len() || snapshot.extra().len() != self.n * CTRL {
                 return Err(Error::Snapshot {
-                    reason: "the snapshot's worlds do not match this Fleet's".into(),
+                    reason: "the snapshot's worlds or controls do not match this Fleet's".into(),
                 });
             }
             for (c, w) in chunks.iter_mut().zip(snapshot.worlds()) {
@@ -640,7 +650,7 @@ impl Fleet {
             }
             Ok(())
         })?;
-        if snapshot.extra().len() == self.n * CTRL {
+        {
             let ctrl = self.controls.bind(py);
             let mut rw = ctrl.readwrite();
             rw.as_slice_mut()?.copy_from_slice(snapshot.extra());
