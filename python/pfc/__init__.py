@@ -34,6 +34,7 @@ from .errors import (
 from ._pfc import (
     CONTROL_COLUMNS,
     OBSERVATION_COLUMNS,
+    PRESETS,
     SIGNAL_UNITS,
     Fleet,
     Pilot,
@@ -50,6 +51,7 @@ from ._pfc import (
 __all__ = [
     "CONTROL_COLUMNS",
     "OBSERVATION_COLUMNS",
+    "PRESETS",
     "SIGNAL_UNITS",
     "Fleet",
     "Pilot",

@@ -7,7 +7,7 @@ name says otherwise; signal units are in ``SIGNAL_UNITS``.
 
 import os
 from collections.abc import Callable, Mapping, Sequence
-from typing import Any, Final, Protocol, Union, final
+from typing import Any, ClassVar, Final, Protocol, Union, final
 
 import numpy as np
 import numpy.typing as npt
@@ -38,6 +38,7 @@ __all__ = [
     "OBSERVATION_COLUMNS",
     "CONTROL_COLUMNS",
     "SIGNAL_UNITS",
+    "PRESETS",
     "__version__",
 ]
 
@@ -50,6 +51,8 @@ SIGNAL_UNITS: Final[dict[str, str]]
 OBSERVATION_COLUMNS: Final[tuple[str, ...]]
 #: Columns of ``Fleet.controls``: pitch, roll, yaw, throttle, flaps.
 CONTROL_COLUMNS: Final[tuple[str, ...]]
+#: The names of the built-in aircraft (pfc-rapier's presets), the default ("trainer") first.
+PRESETS: Final[tuple[str, ...]]
 
 _Vector = Union[Sequence[float], npt.ArrayLike]
 
@@ -91,7 +94,7 @@ from pfc.errors import (
 # ---------------------------------------------------------------------------------------------
 
 def presets() -> list[str]:
-    """The names of the built-in aircraft, the default ("trainer") first."""
+    """The names of the built-in aircraft, the default ("trainer") first: ``list(PRESETS)``."""
 
 def aircraft_definition(aircraft: _AircraftLike) -> dict[str, Any]:
     """The full, validated definition (every default filled in) as a dict of the TOML schema."""
@@ -130,8 +133,28 @@ class Snapshot:
     @property
     def steps(self) -> int: ...
 
+class _Simulation(Protocol):
+    """What ``Sim`` and ``Fleet`` share (a typing device: there is no such class at run time)."""
+
+    @property
+    def aircraft_count(self) -> int: ...
+    @property
+    def dt(self) -> float: ...
+    @property
+    def seed(self) -> int: ...
+    @property
+    def ccd(self) -> bool: ...
+    @property
+    def time(self) -> float: ...
+    @property
+    def steps(self) -> int: ...
+    @property
+    def signal_units(self) -> dict[str, str]: ...
+    def snapshot(self) -> Snapshot: ...
+    def restore(self, snapshot: Snapshot) -> None: ...
+
 @final
-class Sim:
+class Sim(_Simulation):
     """One world with a ground and runway, one aircraft or more, and a wind."""
 
     def __new__(
@@ -152,18 +175,6 @@ class Sim:
         attitude: _Vector | None = None,
         angular_velocity: _Vector | None = None,
     ) -> int: ...
-    @property
-    def aircraft_count(self) -> int: ...
-    @property
-    def dt(self) -> float: ...
-    @property
-    def seed(self) -> int: ...
-    @property
-    def ccd(self) -> bool: ...
-    @property
-    def time(self) -> float: ...
-    @property
-    def steps(self) -> int: ...
     def set_controls(
         self,
         *,
@@ -191,8 +202,6 @@ class Sim:
     def get_signals(self, aircraft: int = 0) -> dict[str, float]: ...
     @property
     def signals(self) -> dict[str, float]: ...
-    @property
-    def signal_units(self) -> dict[str, str]: ...
     def get_state(self, aircraft: int = 0) -> State: ...
     @property
     def state(self) -> State: ...
@@ -215,12 +224,10 @@ class Sim:
         self, airspeed: float = 50.0, altitude: float = 1000.0, *, aircraft: int = 0
     ) -> Trim: ...
     def reset(self, *, seed: int | None = None) -> None: ...
-    def snapshot(self) -> Snapshot: ...
-    def restore(self, snapshot: Snapshot) -> None: ...
     def definition(self, aircraft: int = 0) -> dict[str, Any]: ...
 
 @final
-class Fleet:
+class Fleet(_Simulation):
     """N aircraft of one type, stepped together on every core."""
 
     def __new__(
@@ -246,8 +253,6 @@ class Fleet:
         angular_velocity: npt.ArrayLike | None = None,
         indices: npt.ArrayLike | None = None,
     ) -> None: ...
-    def snapshot(self) -> Snapshot: ...
-    def restore(self, snapshot: Snapshot) -> None: ...
     @property
     def controls(self) -> npt.NDArray[np.float32]: ...
     @property
@@ -259,41 +264,36 @@ class Fleet:
     @property
     def signal_columns(self) -> tuple[str, ...]: ...
     @property
-    def signal_units(self) -> dict[str, str]: ...
-    @property
     def spawn_positions(self) -> npt.NDArray[np.float32]: ...
     @property
     def n(self) -> int: ...
     def __len__(self) -> int: ...
     @property
-    def dt(self) -> float: ...
-    @property
-    def seed(self) -> int: ...
-    @property
-    def ccd(self) -> bool: ...
-    @property
     def threads(self) -> int: ...
-    @property
-    def time(self) -> float: ...
-    @property
-    def steps(self) -> int: ...
     def definition(self) -> dict[str, Any]: ...
 
 @final
 class Pilot:
-    """pfc-rapier's scripted mission: takeoff, climb, turn, cruise."""
+    """pfc-rapier's scripted mission: takeoff, climb, turn, cruise.
 
+    An omitted argument takes its value from ``Pilot.DEFAULTS`` (pfc-rapier's mission defaults).
+    """
+
+    #: Argument name -> default value (m, deg, km/h), read-only.
+    DEFAULTS: ClassVar[Mapping[str, float]]
     def __new__(
         cls,
         *,
-        target_altitude: float = 300.0,
-        turn_deg: float = 180.0,
-        turn_bank_deg: float = 25.0,
-        climb_pitch_deg: float = 8.0,
-        rotate_speed_kmh: float = 100.0,
-        cruise_speed_kmh: float = 180.0,
+        target_altitude: float | None = None,
+        turn_deg: float | None = None,
+        turn_bank_deg: float | None = None,
+        climb_pitch_deg: float | None = None,
+        rotate_speed_kmh: float | None = None,
+        cruise_speed_kmh: float | None = None,
     ) -> Pilot: ...
     def fly(self, sim: Sim, aircraft: int = 0) -> Controls: ...
+    @property
+    def config(self) -> dict[str, float]: ...
     @property
     def phase(self) -> str: ...
     @property

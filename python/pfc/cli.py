@@ -1,7 +1,7 @@
 """The ``pfc`` command.
 
-``pfc fly``   flies the scripted mission (takeoff, climb to 300 m, a 180 degree turn, cruise) with
-              pfc-rapier's pilot, prints the main signals once per simulated second, and writes a
+``pfc fly``   flies the scripted mission (takeoff, climb, turn, cruise; ``pfc.Pilot.DEFAULTS``)
+              with pfc-rapier's pilot, prints the main signals once per simulated second, and writes a
               plot (matplotlib) and optionally a CSV of the flight.
 ``pfc polar`` plots Cl, Cd and L/D of one surface over -180..180 degrees for both lift models,
               over the measured NACA 0015 section data (Sheldahl & Klimas 1981, Re = 160 000).
@@ -346,10 +346,11 @@ def build_parser() -> argparse.ArgumentParser:
     f = sub.add_parser(
         "fly",
         help="fly the scripted takeoff, climb and turn; print signals, plot the flight",
-        description="Fly the scripted mission (takeoff, climb to 300 m, 180 deg turn, cruise) "
-        "and print the main signals once per simulated second.",
+        description=f"Fly the scripted mission (takeoff, climb to "
+        f"{pfc.Pilot.DEFAULTS['target_altitude']:g} m, {pfc.Pilot.DEFAULTS['turn_deg']:g} deg "
+        "turn, cruise) and print the main signals once per simulated second.",
     )
-    f.add_argument("--aircraft", default="trainer", help="preset name or TOML file")
+    f.add_argument("--aircraft", default=pfc.PRESETS[0], help="preset name or TOML file")
     f.add_argument("--seconds", type=float, default=120.0, help="simulated time (default 120)")
     f.add_argument(
         "--wind",
@@ -367,7 +368,7 @@ def build_parser() -> argparse.ArgumentParser:
         "polar",
         help="plot Cl, Cd and L/D of a surface for both lift models against NACA 0015 data",
     )
-    q.add_argument("--aircraft", default="trainer", help="preset name or TOML file")
+    q.add_argument("--aircraft", default=pfc.PRESETS[0], help="preset name or TOML file")
     q.add_argument("--surface", help="surface name or index (default: the first)")
     q.add_argument("--deflection", type=float, default=0.0, help="control deflection, deg")
     q.add_argument("--plot", default="polar.png", help="PNG to write (default polar.png)")

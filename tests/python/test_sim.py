@@ -320,3 +320,33 @@ def test_pilot_flies_the_mission() -> None:
     assert {"takeoff", "rotate", "climb", "turn"} <= seen
     assert sim.signals["altitude"] > 80.0
     assert pilot.turned_deg > 0.0
+
+
+def test_presets_come_from_pfc_rapier() -> None:
+    assert pfc.PRESETS == ("trainer", "glider", "twin")
+    assert pfc.presets() == list(pfc.PRESETS)
+    for name in pfc.PRESETS:
+        assert pfc.Sim(name).definition()["name"]
+
+
+def test_pilot_defaults_are_pfc_rapiers_mission() -> None:
+    assert dict(pfc.Pilot.DEFAULTS) == {
+        "target_altitude": 300.0,
+        "turn_deg": 180.0,
+        "turn_bank_deg": 25.0,
+        "climb_pitch_deg": 8.0,
+        "rotate_speed_kmh": 100.0,
+        "cruise_speed_kmh": 180.0,
+    }
+    with pytest.raises(TypeError):
+        pfc.Pilot.DEFAULTS["turn_deg"] = 90.0  # type: ignore[index]
+    assert pfc.Pilot().config == dict(pfc.Pilot.DEFAULTS)
+    p = pfc.Pilot(target_altitude=120.0, turn_deg=90.0)
+    assert p.config == {**pfc.Pilot.DEFAULTS, "target_altitude": 120.0, "turn_deg": 90.0}
+    with pytest.raises(pfc.ArgumentError, match="^turn_bank_deg: must be finite, got nan"):
+        pfc.Pilot(turn_bank_deg=math.nan)
+
+
+def test_fleet_and_sim_share_aircraft_count() -> None:
+    assert pfc.Fleet(n=3).aircraft_count == 3
+    assert pfc.Sim().aircraft_count == 1

@@ -281,7 +281,7 @@ pub(crate) fn aircraft_definition<'py>(
     to_dict(py, &def)
 }
 
-/// `pfc.presets()`: the names of the built-in aircraft.
+/// `pfc.presets()`: the names of the built-in aircraft (a new list of `pfc.PRESETS`).
 #[pyfunction]
 pub(crate) fn presets() -> Vec<String> {
     preset_names()

@@ -714,6 +714,12 @@ impl Fleet {
         self.n
     }
 
+    /// Number of aircraft (the same as `n`; the name `Sim` uses).
+    #[getter]
+    fn aircraft_count(&self) -> usize {
+        self.n
+    }
+
     fn __len__(&self) -> usize {
         self.n
     }

@@ -11,7 +11,7 @@
 //! | file | Python names |
 //! |---|---|
 //! | `error.rs` | `PfcError` and its subclasses, mapped from the Rust errors in one `match` |
-//! | `definition.rs` | the `aircraft` argument (preset, TOML path, dict); `aircraft_definition`, `presets` |
+//! | `definition.rs` | the `aircraft` argument (preset, TOML path, dict); `aircraft_definition`, `presets`, `PRESETS` |
 //! | `wind.rs` | the `wind` argument (vector, callable, object); `wind_from` |
 //! | `signals.rs` | signal names and units; `SIGNAL_UNITS` |
 //! | `aero.rs` | `surface_coefficients` (the core's `aero::coefficients`) |
@@ -65,6 +65,10 @@ fn _pfc(m: &Bound<'_, PyModule>) -> PyResult<()> {
         pyo3::types::PyTuple::new(m.py(), fleet::CONTROL_COLUMNS)?,
     )?;
     m.add("SIGNAL_UNITS", signals::units_table(m.py())?)?;
+    m.add(
+        "PRESETS",
+        pyo3::types::PyTuple::new(m.py(), pfc_rapier::presets::NAMES)?,
+    )?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     Ok(())
 }

@@ -1,6 +1,7 @@
 //! `pfc.Pilot`: pfc-rapier's scripted pilot (takeoff → climb → turn → cruise), the same small
 //! autopilot as the Rust examples, driving one aircraft of a `Sim`. `pfc fly` uses it.
 
+use pfc_core::math::Real;
 use pfc_rapier::pilot::{MissionConfig, ScriptedFlight};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
@@ -14,50 +15,87 @@ use crate::sim::Sim;
 #[pyclass(module = "pfc._pfc")]
 pub(crate) struct Pilot {
     inner: ScriptedFlight,
+    /// The mission it was made with.
+    config: MissionConfig,
 }
 
-fn config(
-    target_altitude: f64,
-    turn_deg: f64,
-    turn_bank_deg: f64,
-    climb_pitch_deg: f64,
-    rotate_speed_kmh: f64,
-    cruise_speed_kmh: f64,
-) -> Result<MissionConfig> {
-    Ok(MissionConfig {
-        target_altitude_m: arrays::finite("target_altitude", target_altitude)?,
-        turn_deg: arrays::finite("turn_deg", turn_deg)?,
-        turn_bank_deg: arrays::finite("turn_bank_deg", turn_bank_deg)?,
-        climb_pitch_deg: arrays::finite("climb_pitch_deg", climb_pitch_deg)?,
-        rotate_speed_kmh: arrays::finite("rotate_speed_kmh", rotate_speed_kmh)?,
-        cruise_speed_kmh: arrays::finite("cruise_speed_kmh", cruise_speed_kmh)?,
-        ..MissionConfig::default()
-    })
+/// The mission arguments of `Pilot(...)`, their `MissionConfig` fields and their docs, in order.
+/// The defaults are `MissionConfig::default()`'s; `Pilot.DEFAULTS` shows them.
+type Field = (&'static str, fn(&mut MissionConfig) -> &mut Real);
+const FIELDS: [Field; 6] = [
+    ("target_altitude", |c| &mut c.target_altitude_m),
+    ("turn_deg", |c| &mut c.turn_deg),
+    ("turn_bank_deg", |c| &mut c.turn_bank_deg),
+    ("climb_pitch_deg", |c| &mut c.climb_pitch_deg),
+    ("rotate_speed_kmh", |c| &mut c.rotate_speed_kmh),
+    ("cruise_speed_kmh", |c| &mut c.cruise_speed_kmh),
+];
+
+/// `MissionConfig::default()` with the given arguments replaced (each must be finite).
+fn config(args: [Option<f64>; 6]) -> Result<MissionConfig> {
+    let mut c = MissionConfig::default();
+    for ((name, field), v) in FIELDS.iter().zip(args) {
+        if let Some(v) = v {
+            *field(&mut c) = arrays::finite(name, v)?;
+        }
+    }
+    Ok(c)
+}
+
+/// The arguments of a configuration as a dict name → value.
+fn config_dict<'py>(py: Python<'py>, c: &MissionConfig) -> PyResult<Bound<'py, PyDict>> {
+    let mut c = *c;
+    let d = PyDict::new(py);
+    for (name, field) in FIELDS {
+        d.set_item(name, f64::from(*field(&mut c)))?;
+    }
+    Ok(d)
 }
 
 #[pymethods]
 impl Pilot {
+    /// Omitted arguments take pfc-rapier's `MissionConfig::default()` (see `Pilot.DEFAULTS`).
     #[new]
-    #[pyo3(signature = (*, target_altitude=300.0, turn_deg=180.0, turn_bank_deg=25.0, climb_pitch_deg=8.0, rotate_speed_kmh=100.0, cruise_speed_kmh=180.0))]
+    #[pyo3(signature = (*, target_altitude=None, turn_deg=None, turn_bank_deg=None, climb_pitch_deg=None, rotate_speed_kmh=None, cruise_speed_kmh=None))]
     fn new(
-        target_altitude: f64,
-        turn_deg: f64,
-        turn_bank_deg: f64,
-        climb_pitch_deg: f64,
-        rotate_speed_kmh: f64,
-        cruise_speed_kmh: f64,
+        target_altitude: Option<f64>,
+        turn_deg: Option<f64>,
+        turn_bank_deg: Option<f64>,
+        climb_pitch_deg: Option<f64>,
+        rotate_speed_kmh: Option<f64>,
+        cruise_speed_kmh: Option<f64>,
     ) -> PyResult<Self> {
-        let c = config(
+        let c = config([
             target_altitude,
             turn_deg,
             turn_bank_deg,
             climb_pitch_deg,
             rotate_speed_kmh,
             cruise_speed_kmh,
-        )?;
+        ])?;
         Ok(Self {
             inner: ScriptedFlight::new(c),
+            config: c,
         })
+    }
+
+    /// The default mission (pfc-rapier's `MissionConfig::default()`): argument name → value, in
+    /// the arguments' units (m, deg, km/h). A read-only mapping.
+    #[classattr]
+    #[allow(non_snake_case)]
+    fn DEFAULTS(py: Python<'_>) -> PyResult<Py<PyAny>> {
+        let d = config_dict(py, &MissionConfig::default())?;
+        let proxy = py
+            .import("types")?
+            .getattr("MappingProxyType")?
+            .call1((d,))?;
+        Ok(proxy.unbind())
+    }
+
+    /// The mission this pilot flies: argument name → value (m, deg, km/h).
+    #[getter]
+    fn config<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        config_dict(py, &self.config)
     }
 
     /// Read the aircraft's signals, compute this tick's controls and set them; returns them.
