@@ -61,3 +61,29 @@ def test_trim_force_aliases_are_the_same_numbers() -> None:
     # lift_to_drag is the float32 quotient of the two forces.
     assert t["thrust"] > 0.0
     assert np.float32(t["lift"]) / np.float32(t["drag"]) == np.float32(t["lift_to_drag"])
+
+
+def test_names_follow_the_convention() -> None:
+    import inspect
+    import re
+
+    import pfc
+    import pfc.types
+
+    snake = re.compile(r"^[a-z][a-z0-9]*(_[a-z0-9]+)*$")
+    callables = [pfc.Sim, pfc.Fleet, pfc.Pilot, pfc.aircraft_definition, pfc.presets,
+                 pfc.surface_coefficients, pfc.wind_from, pfc.attitude]  # fmt: skip
+    for cls in (pfc.Sim, pfc.Fleet, pfc.Pilot):
+        callables += [getattr(cls, m) for m in dir(cls) if not m.startswith("_")]
+    checked = 0
+    for f in callables:
+        if not callable(f) or isinstance(f, type(pfc.Pilot.DEFAULTS)):
+            continue
+        for name in inspect.signature(f).parameters:
+            assert name in ("self", "cls") or snake.match(name), (f, name)
+            checked += 1
+    assert checked > 40
+    for td in (pfc.types.Trim, pfc.types.Health, pfc.types.Surface, pfc.types.Controls):
+        assert all(snake.match(k) for k in td.__annotations__), td
+    assert all(snake.match(k) for k in pfc.Pilot.DEFAULTS)
+    assert pfc.Fleet(n=2).aircraft_count == pfc.Fleet(n=2).n == 2
