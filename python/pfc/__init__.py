@@ -17,7 +17,7 @@ Names follow one convention:
   ``rpm`` (rev/min) for engine speed. Fractions and coefficients (``throttle``, ``hull``, ``cl``)
   are dimensionless and carry none.
 - Signal names (the keys of ``Sim.signals``, ``Fleet.signals`` and ``SIGNAL_UNITS``) are the
-  gauges' names as the signal reference lists them (``airspeed``, ``altitudeAGL``, ``gLoad``,
+  gauges' names as docs/model.md §8 lists them (``airspeed``, ``altitudeAGL``, ``gLoad``,
   ``EngineRPM_1``) in the gauges' units (``airspeed`` in km/h): look them up in ``SIGNAL_UNITS``.
 - ``aircraft`` is an aircraft definition (preset name, TOML path or dict) where an aircraft is
   made (``Sim``, ``Fleet``, ``add_aircraft``) and an aircraft index (int, default 0) where one is

@@ -2,15 +2,16 @@
 //!
 //! This crate is the native module `pfc._pfc` of the `pfc` wheel. It is private: the public
 //! package `python/pfc/__init__.py` re-exports it with an explicit `__all__`, and the hand-written
-//! stub `python/pfc/_pfc.pyi` documents every name (checked by `mypy.stubtest`). The user guide is
-//! `docs/python.md`.
+//! stub `python/pfc/_pfc.pyi` documents every name (checked by `mypy.stubtest`). Two pure-Python
+//! modules complete it: `pfc.errors` (the exception classes this crate raises) and `pfc.types`
+//! (the `TypedDict`s of the dicts it returns). The user guide is `docs/python.md`.
 //!
 //! The binding is thin: one file per concept, each a translation between Python values and the
 //! Rust API of `pfc-core` and `pfc-rapier`.
 //!
 //! | file | Python names |
 //! |---|---|
-//! | `error.rs` | `PfcError` and its subclasses, mapped from the Rust errors in one `match` |
+//! | `error.rs` | raises the classes of `python/pfc/errors.py`, mapped from the Rust errors in one `match` |
 //! | `definition.rs` | the `aircraft` argument (preset, TOML path, dict); `aircraft_definition`, `presets`, `PRESETS` |
 //! | `wind.rs` | the `wind` argument (vector, callable, object); `wind_from` |
 //! | `signals.rs` | signal names and units; `SIGNAL_UNITS` |
@@ -18,7 +19,8 @@
 //! | `arrays.rs` | vectors, quaternions `(x, y, z, w)` and `[N, k]` arrays in and out |
 //! | `flight.rs` | what `Sim` and `Fleet` share: spawning, trim, teleports, gust seeds |
 //! | `sim.rs` | `Sim` |
-//! | `fleet.rs` | `Fleet`, `OBSERVATION_COLUMNS`, `CONTROL_COLUMNS` |
+//! | `chunk.rs` | one world of a `Fleet`; `OBSERVATION_COLUMNS`, `CONTROL_COLUMNS` |
+//! | `fleet.rs` | `Fleet` |
 //! | `snapshot.rs` | `Snapshot` |
 //! | `pilot.rs` | `Pilot`, pfc-rapier's scripted mission |
 //!
@@ -31,6 +33,7 @@
 
 mod aero;
 mod arrays;
+mod chunk;
 mod definition;
 mod error;
 mod fleet;
@@ -58,11 +61,11 @@ fn _pfc(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(flight::attitude_quat, m)?)?;
     m.add(
         "OBSERVATION_COLUMNS",
-        pyo3::types::PyTuple::new(m.py(), fleet::OBSERVATION_COLUMNS)?,
+        pyo3::types::PyTuple::new(m.py(), chunk::OBSERVATION_COLUMNS)?,
     )?;
     m.add(
         "CONTROL_COLUMNS",
-        pyo3::types::PyTuple::new(m.py(), fleet::CONTROL_COLUMNS)?,
+        pyo3::types::PyTuple::new(m.py(), chunk::CONTROL_COLUMNS)?,
     )?;
     m.add("SIGNAL_UNITS", signals::units_table(m.py())?)?;
     m.add(
