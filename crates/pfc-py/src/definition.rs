@@ -18,17 +18,20 @@ use pyo3::types::{PyBool, PyDict, PyFloat, PyInt, PyList, PyString, PyTuple};
 use crate::error::{Error, Result};
 
 /// Names of the presets shipped in the wheel (embedded in pfc-rapier), the default first.
-pub fn preset_names() -> Vec<String> {
+pub(crate) fn preset_names() -> Vec<String> {
     pfc_rapier::presets::NAMES
         .iter()
         .map(|s| s.to_string())
         .collect()
 }
 
-/// A preset's definition, or `None` when no preset has that name.
-fn preset(name: &str) -> Option<AircraftDef> {
-    let text = pfc_rapier::presets::source(name)?;
-    from_toml_text(text, Some(&format!("{name}.toml"))).ok()
+/// A preset's definition, or `None` when no preset has that name. A preset that does not parse
+/// (a bug in the wheel) is an error, not "no such preset".
+fn preset(name: &str) -> Result<Option<AircraftDef>> {
+    match pfc_rapier::presets::source(name) {
+        Some(text) => from_toml_text(text, Some(&format!("{name}.toml"))).map(Some),
+        None => Ok(None),
+    }
 }
 
 /// Turn a Python value into a TOML value; `path` names it in errors.
@@ -135,7 +138,7 @@ fn from_table(table: toml::Table, file: Option<&str>) -> Result<AircraftDef> {
 }
 
 /// Parse TOML text (a file's contents) into a definition. Syntax errors name the line.
-pub fn from_toml_text(text: &str, file: Option<&str>) -> Result<AircraftDef> {
+pub(crate) fn from_toml_text(text: &str, file: Option<&str>) -> Result<AircraftDef> {
     let table: toml::Table = text.parse().map_err(|e: toml::de::Error| {
         let line = e
             .span()
@@ -160,7 +163,7 @@ fn from_file(path: PathBuf) -> Result<AircraftDef> {
 }
 
 fn from_name(name: &str) -> Result<AircraftDef> {
-    if let Some(def) = preset(name) {
+    if let Some(def) = preset(name)? {
         return Ok(def);
     }
     let looks_like_path = name.ends_with(".toml")
@@ -178,7 +181,7 @@ fn from_name(name: &str) -> Result<AircraftDef> {
 }
 
 /// The unvalidated definition an `aircraft` argument describes.
-pub fn definition(obj: &Bound<'_, PyAny>) -> Result<AircraftDef> {
+pub(crate) fn definition(obj: &Bound<'_, PyAny>) -> Result<AircraftDef> {
     if let Ok(s) = obj.cast::<PyString>() {
         return from_name(&s.to_string());
     }
@@ -203,13 +206,15 @@ pub fn definition(obj: &Bound<'_, PyAny>) -> Result<AircraftDef> {
 }
 
 /// The validated aircraft an `aircraft` argument describes.
-pub fn aircraft(obj: &Bound<'_, PyAny>) -> Result<(AircraftDef, pfc_core::aircraft::Aircraft)> {
+pub(crate) fn aircraft(
+    obj: &Bound<'_, PyAny>,
+) -> Result<(AircraftDef, pfc_core::aircraft::Aircraft)> {
     let def = definition(obj)?;
     let file = obj
         .cast::<PyString>()
         .ok()
         .map(|s| s.to_string())
-        .filter(|s| preset(s).is_none())
+        .filter(|s| pfc_rapier::presets::source(s).is_none())
         .or_else(|| {
             obj.extract::<PathBuf>()
                 .ok()
@@ -257,7 +262,7 @@ fn to_python<'py>(py: Python<'py>, v: &toml::Value) -> PyResult<Bound<'py, PyAny
 }
 
 /// A definition as a Python dict, every field present (the schema of the TOML files).
-pub fn to_dict<'py>(py: Python<'py>, def: &AircraftDef) -> PyResult<Bound<'py, PyAny>> {
+pub(crate) fn to_dict<'py>(py: Python<'py>, def: &AircraftDef) -> PyResult<Bound<'py, PyAny>> {
     let v = toml::Value::try_from(def).map_err(|e| {
         PyErr::from(Error::Internal {
             reason: format!("cannot convert the definition: {e}"),
@@ -268,7 +273,7 @@ pub fn to_dict<'py>(py: Python<'py>, def: &AircraftDef) -> PyResult<Bound<'py, P
 
 /// `pfc.aircraft_definition(aircraft)`: the full definition (defaults filled in) as a dict.
 #[pyfunction]
-pub fn aircraft_definition<'py>(
+pub(crate) fn aircraft_definition<'py>(
     py: Python<'py>,
     aircraft: &Bound<'py, PyAny>,
 ) -> PyResult<Bound<'py, PyAny>> {
@@ -276,8 +281,8 @@ pub fn aircraft_definition<'py>(
     to_dict(py, &def)
 }
 
-/// `pfc.presets()`: the names of the built-in aircraft.
+/// `pfc.presets()`: the names of the built-in aircraft (a new list of `pfc.PRESETS`).
 #[pyfunction]
-pub fn presets() -> Vec<String> {
+pub(crate) fn presets() -> Vec<String> {
     preset_names()
 }

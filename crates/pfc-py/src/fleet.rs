@@ -25,7 +25,6 @@ use std::sync::atomic::{AtomicU64, Ordering};
 
 use numpy::{PyArray2, PyArrayMethods, PyUntypedArrayMethods};
 use pfc_core::aircraft::Aircraft;
-use pfc_core::controls::ControlInputs;
 use pfc_core::math::{Real, Vec3};
 use pfc_core::model::{Inputs, State};
 use pfc_core::wind::ConstantWind;
@@ -35,6 +34,7 @@ use pyo3::types::{PyDict, PySlice, PyTuple};
 use rayon::prelude::*;
 
 use crate::arrays;
+use crate::chunk::{CONTROL_COLUMNS, CTRL, Chunk, OBS, Work, grid_offset};
 use crate::definition;
 use crate::error::{Error, Result, guard, guard_py};
 use crate::flight::{self, Locked};
@@ -42,102 +42,21 @@ use crate::signals;
 use crate::snapshot::Snapshot;
 use crate::wind::{self, WindArg};
 
-/// The observation columns, in order.
-pub const OBSERVATION_COLUMNS: [&str; 13] = [
-    "x", "y", "z", "vx", "vy", "vz", "qx", "qy", "qz", "qw", "wx", "wy", "wz",
-];
-/// Columns of `controls`.
-pub const CONTROL_COLUMNS: [&str; 5] = ["pitch", "roll", "yaw", "throttle", "flaps"];
-/// Observation columns per aircraft.
-const OBS: usize = OBSERVATION_COLUMNS.len();
-/// Control columns per aircraft.
-const CTRL: usize = CONTROL_COLUMNS.len();
-/// Distance between neighbouring aircraft of the starting grid, m: far enough apart that their
-/// bounding boxes never overlap, which keeps rapier's broad phase cheap.
-pub const GRID_SPACING_M: Real = 50.0;
-
 /// Worlds per thread: a few chunks per thread let rayon's work stealing even out a core that
 /// another process is using, at the cost of one small rapier world each.
-pub const WORLDS_PER_THREAD: usize = 4;
+pub(crate) const WORLDS_PER_THREAD: usize = 4;
 
 /// Most aircraft in one world. Each world's rapier step has a fixed cost (about as much as three
 /// aircraft), and rapier's per-body cost grows a little with the world: counted in instructions
 /// (callgrind, 1024 trainers in flight, one thread) a Fleet is cheapest with worlds of 64
 /// (32: +12 %; 128, 256 and 1024: +2 to +3 %), and smaller worlds also stay in the caches.
-pub const MAX_AIRCRAFT_PER_WORLD: usize = 64;
+pub(crate) const MAX_AIRCRAFT_PER_WORLD: usize = 64;
 
 static NEXT_UID: AtomicU64 = AtomicU64::new(1 << 32);
 
-/// Where aircraft `i` of `n` starts, relative to the runway threshold: a square grid on the
-/// ground, columns along X centred on the runway, rows down the runway (−Z), [`GRID_SPACING_M`]
-/// apart.
-pub fn grid_offset(i: usize, n: usize) -> Vec3 {
-    let side = (n as f64).sqrt().ceil().max(1.0) as usize;
-    let (col, row) = (i % side, i / side);
-    Vec3::new(
-        (col as Real - (side - 1) as Real / 2.0) * GRID_SPACING_M,
-        0.0,
-        -(row as Real) * GRID_SPACING_M,
-    )
-}
-
-/// One chunk's share of a step: the chunk, its rows of controls, observations and signals.
-type Work<'a> = (&'a mut Chunk, &'a [f32], &'a mut [f32], &'a mut [f32]);
-
-/// One world and the aircraft it holds: fleet indices `first .. first + count`, world ids
-/// `0 .. count`.
-struct Chunk {
-    world: World,
-    first: usize,
-    count: usize,
-}
-
-impl Chunk {
-    fn ids(&self) -> impl Iterator<Item = (usize, AircraftId)> + use<> {
-        (0..self.count).map(|j| (j, AircraftId(j as u32)))
-    }
-
-    /// Apply this chunk's rows of `controls`, step `n` times, write its rows of `obs` and `sig`.
-    fn run(&mut self, controls: &[f32], obs: &mut [f32], sig: &mut [f32], n: u64) {
-        for (j, id) in self.ids() {
-            let c = &controls[j * CTRL..(j + 1) * CTRL];
-            let inputs = ControlInputs {
-                pitch: c[0],
-                roll: c[1],
-                yaw: c[2],
-                throttle: c[3],
-                flaps: c[4],
-            };
-            // The ids are the world's own, so this cannot fail.
-            let _ = self.world.set_controls(id, inputs);
-        }
-        for _ in 0..n {
-            self.world.step();
-        }
-        self.write(obs, sig);
-    }
-
-    /// Write this chunk's rows of `obs` and `sig`.
-    fn write(&self, obs: &mut [f32], sig: &mut [f32]) {
-        let s_cols = sig.len() / self.count.max(1);
-        for (j, id) in self.ids() {
-            if let Ok(b) = self.world.body_state(id) {
-                let q = arrays::quat_xyzw(&b.orientation);
-                let (p, v, w) = (b.position, b.linear_velocity, b.angular_velocity);
-                obs[j * OBS..(j + 1) * OBS].copy_from_slice(&[
-                    p.x, p.y, p.z, v.x, v.y, v.z, q[0], q[1], q[2], q[3], w.x, w.y, w.z,
-                ]);
-            }
-            if let Ok(s) = self.world.signals(id) {
-                signals::fill_row(s, &mut sig[j * s_cols..(j + 1) * s_cols]);
-            }
-        }
-    }
-}
-
 /// N aircraft of one type, stepped together.
 #[pyclass(module = "pfc._pfc")]
-pub struct Fleet {
+pub(crate) struct Fleet {
     chunks: Locked<Vec<Chunk>>,
     aircraft: Arc<Aircraft>,
     n: usize,
@@ -219,7 +138,7 @@ impl Fleet {
             c.write(
                 &mut o[c.first * OBS..(c.first + c.count) * OBS],
                 &mut s[c.first * s_cols..(c.first + c.count) * s_cols],
-            );
+            )?;
         }
         Ok(())
     }
@@ -271,13 +190,6 @@ impl Fleet {
         Ok(())
     }
 
-    /// The controls array, checked finite.
-    fn check_controls(&self, py: Python<'_>) -> Result<Vec<f32>> {
-        let mut v = Vec::new();
-        self.copy_controls(py, &mut v, false)?;
-        Ok(v)
-    }
-
     /// Fleet indices from an `indices` argument (all when `None`).
     fn indices(&self, indices: Option<&Bound<'_, PyAny>>) -> Result<Vec<usize>> {
         let Some(obj) = indices else {
@@ -305,7 +217,13 @@ impl Fleet {
             .collect()
     }
 
-    fn run_parallel(&mut self, controls: &[f32], obs: &mut [f32], sig: &mut [f32], n: u64) {
+    fn run_parallel(
+        &mut self,
+        controls: &[f32],
+        obs: &mut [f32],
+        sig: &mut [f32],
+        n: u64,
+    ) -> Result<()> {
         let s_cols = self.signal_columns.len();
         let chunks = self.chunks.get_mut();
         let mut work: Vec<Work<'_>> = Vec::new();
@@ -320,7 +238,7 @@ impl Fleet {
         }
         let job = move || {
             work.into_par_iter()
-                .for_each(|(chunk, c, o, s)| chunk.run(c, o, s, n));
+                .try_for_each(|(chunk, c, o, s)| chunk.run(c, o, s, n))
         };
         match &self.pool {
             Some(p) => p.install(job),
@@ -454,12 +372,7 @@ impl Fleet {
         let mut sig_rw = sig.readwrite();
         let o = obs_rw.as_slice_mut()?;
         let s = sig_rw.as_slice_mut()?;
-        let done = py.detach(|| {
-            guard(|| {
-                self.run_parallel(&ctrl, o, s, n as u64);
-                Ok(())
-            })
-        });
+        let done = py.detach(|| guard(|| self.run_parallel(&ctrl, o, s, n as u64)));
         self.ctrl_buf = ctrl;
         Ok(done?)
     }
@@ -509,10 +422,12 @@ impl Fleet {
         indices: Option<&Bound<'_, PyAny>>,
         seed: Option<i128>,
     ) -> PyResult<()> {
-        if let Some(s) = seed {
-            self.seed = flight::seed_arg(s)?;
-        }
+        // Everything is checked before anything changes: a rejected call leaves the Fleet as it was.
+        let new_seed = seed.map(flight::seed_arg).transpose()?;
         let which = self.indices(indices)?;
+        if let Some(s) = new_seed {
+            self.seed = s;
+        }
         guard(|| {
             if indices.is_none() {
                 let chunks = self.build();
@@ -611,9 +526,23 @@ impl Fleet {
         self.refresh(py)
     }
 
-    /// The exact state of every aircraft and the controls, for `restore`.
+    /// The exact state of every aircraft and the controls, for `restore`. The controls in force
+    /// must be finite (`restore` puts them back and the next step would refuse them).
     fn snapshot(&self, py: Python<'_>) -> PyResult<Snapshot> {
-        let extra = self.check_controls(py).unwrap_or_default();
+        let mut controls = Vec::new();
+        self.copy_controls(py, &mut controls, true)?;
+        if let Some(k) = controls.iter().position(|v| !v.is_finite()) {
+            let (i, c) = (k / CTRL, k % CTRL);
+            return Err(Error::Snapshot {
+                reason: format!(
+                    "cannot save the controls in force: aircraft {i}'s {} (controls[{i}, {c}]) \
+                     is {}; set it to a finite value first",
+                    CONTROL_COLUMNS[c],
+                    arrays::py_float(f64::from(controls[k]))
+                ),
+            }
+            .into());
+        }
         Ok(guard(|| {
             let worlds = self
                 .chunks
@@ -621,7 +550,7 @@ impl Fleet {
                 .iter()
                 .map(|c| c.world.snapshot())
                 .collect();
-            Ok(Snapshot::many(worlds, self.uid, self.n, extra))
+            Ok(Snapshot::many(worlds, self.uid, self.n, controls))
         })?)
     }
 
@@ -630,9 +559,9 @@ impl Fleet {
         guard(|| {
             snapshot.check("Fleet", self.uid, self.n)?;
             let chunks = self.chunks.get_mut();
-            if snapshot.worlds().len() != chunks.len() {
+            if snapshot.worlds().len() != chunks.len() || snapshot.extra().len() != self.n * CTRL {
                 return Err(Error::Snapshot {
-                    reason: "the snapshot's worlds do not match this Fleet's".into(),
+                    reason: "the snapshot's worlds or controls do not match this Fleet's".into(),
                 });
             }
             for (c, w) in chunks.iter_mut().zip(snapshot.worlds()) {
@@ -640,7 +569,7 @@ impl Fleet {
             }
             Ok(())
         })?;
-        if snapshot.extra().len() == self.n * CTRL {
+        {
             let ctrl = self.controls.bind(py);
             let mut rw = ctrl.readwrite();
             rw.as_slice_mut()?.copy_from_slice(snapshot.extra());
@@ -701,6 +630,12 @@ impl Fleet {
     /// Number of aircraft.
     #[getter]
     fn n(&self) -> usize {
+        self.n
+    }
+
+    /// Number of aircraft (the same as `n`; the name `Sim` uses).
+    #[getter]
+    fn aircraft_count(&self) -> usize {
         self.n
     }
 
