@@ -26,7 +26,6 @@ use std::sync::atomic::{AtomicU64, Ordering};
 use numpy::{PyArray2, PyArrayMethods, PyUntypedArrayMethods};
 use pfc_core::aircraft::Aircraft;
 use pfc_core::math::{Real, Vec3};
-use pfc_core::model::{Inputs, State};
 use pfc_core::wind::ConstantWind;
 use pfc_rapier::world::{AircraftId, Spawn, World};
 use pyo3::prelude::*;
@@ -390,7 +389,7 @@ impl Fleet {
             let t = flight::solve_trim(&self.aircraft, airspeed, altitude)?;
             for c in self.chunks.get_mut().iter_mut() {
                 for j in 0..c.count {
-                    flight::place_trimmed(&mut c.world, AircraftId(j as u32), &t)?;
+                    c.world.retrim(AircraftId(j as u32), &t)?;
                 }
             }
             Ok(t)
@@ -436,25 +435,12 @@ impl Fleet {
             }
             for &i in &which {
                 let spawn = self.spawn(i);
-                let aircraft = self.aircraft.clone();
-                let gust = flight::fleet_gust_seed(self.seed, i);
                 let (world, id) =
                     Self::locate(self.chunks.get_mut(), i).ok_or(Error::AircraftIndex {
                         index: i as i64,
                         count: Some(self.n),
                     })?;
-                world.set_body_state(
-                    id,
-                    &pfc_core::model::BodyState {
-                        position: spawn.pose.position,
-                        orientation: spawn.pose.orientation,
-                        linear_velocity: spawn.velocity,
-                        angular_velocity: spawn.angular_velocity,
-                    },
-                )?;
-                let f = world.flight_mut(id)?;
-                f.inputs = Inputs::default();
-                *f.state_mut() = State::with_gust_seed(&aircraft, gust);
+                world.respawn(id, &spawn)?;
             }
             Ok(())
         })?;

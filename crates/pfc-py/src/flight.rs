@@ -14,13 +14,11 @@ use std::sync::Arc;
 
 use pfc_core::aircraft::Aircraft;
 use pfc_core::controls::ControlInputs;
-use pfc_core::math::{self, Real, Vec3};
-use pfc_core::model::{self, BodyState, Environment, Inputs, Output, State};
-use pfc_core::wind::ConstantWind;
+use pfc_core::math::{Real, Vec3};
+use pfc_core::model::Inputs;
 use pfc_rapier::trim::{self, Trim};
 use pfc_rapier::world::{
-    AircraftId, AircraftPose, FarColliders, Spawn, World, WorldConfig, attitude, default_gust_seed,
-    gear_height,
+    AircraftId, FarColliders, Spawn, World, WorldConfig, attitude, default_gust_seed, gear_height,
 };
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
@@ -90,16 +88,6 @@ pub(crate) fn fleet_gust_seed(seed: u64, i: usize) -> Real {
     default_gust_seed(seed.wrapping_add(i as u64), 0)
 }
 
-/// Heading of an orientation, deg in [0, 360): 0 along −Z, 90 along +X (the `heading` signal).
-pub(crate) fn heading_deg(state: &BodyState) -> Real {
-    let f = state.orientation * -Vec3::z();
-    if f.x * f.x + f.z * f.z < 1.0e-12 {
-        0.0
-    } else {
-        math::wrap_360(math::deg(math::atan2(f.x, -f.z)))
-    }
-}
-
 /// A trim for `aircraft`, with the arguments checked.
 pub(crate) fn solve_trim(aircraft: &Aircraft, airspeed: f64, altitude: f64) -> Result<Trim> {
     let v = arrays::finite("airspeed", airspeed)?;
@@ -111,74 +99,6 @@ pub(crate) fn solve_trim(aircraft: &Aircraft, airspeed: f64, altitude: f64) -> R
         ));
     }
     trim::level(aircraft, v, h).map_err(Error::from)
-}
-
-/// Put aircraft `id` in the trimmed level flight `t` at altitude `t.altitude_m`, over the point
-/// where it is now and keeping its heading: wings level, pitch attitude and velocity of the trim,
-/// no rotation, trim controls (flaps up), engines at the trim RPM, smoothed signals restarted.
-pub(crate) fn place_trimmed(world: &mut World, id: AircraftId, t: &Trim) -> Result<()> {
-    let now = world.body_state(id)?;
-    let heading = heading_deg(&now);
-    let position = Vec3::new(now.position.x, t.altitude_m, now.position.z);
-    let pose = AircraftPose::from_attitude(position, heading, t.pitch_deg, 0.0);
-    let level = attitude(heading, 0.0, 0.0) * -Vec3::z();
-    world.set_body_state(
-        id,
-        &BodyState {
-            position,
-            orientation: pose.orientation,
-            linear_velocity: level * t.airspeed_ms,
-            angular_velocity: Vec3::zeros(),
-        },
-    )?;
-    let flight = world.flight_mut(id)?;
-    let controls = t.controls();
-    flight.inputs.controls = controls;
-    let state = flight.state_mut();
-    for e in state.engines.iter_mut() {
-        e.rpm = t.rpm;
-    }
-    state.applied = controls;
-    state.flap_angle_deg = 0.0;
-    restart_smoothing(state);
-    refresh_signals(world, id)
-}
-
-/// Recompute aircraft `id`'s signals from its body state as it is now (after a teleport or a
-/// trim), so they do not show the state before the jump until the next step.
-///
-/// A copy of the flight model runs one tick on the current body state; only its signals are kept,
-/// so the dynamics, the engines and the wind clocks are untouched. The weather source is not read:
-/// the copy uses the last steady wind sampled.
-pub(crate) fn refresh_signals(world: &mut World, id: AircraftId) -> Result<()> {
-    let body = world.body_state(id)?;
-    let agl = world.height_above_ground(body.position);
-    let dt = world.dt();
-    let flight = world.flight(id)?;
-    let aircraft = flight.aircraft().clone();
-    let inputs = flight.inputs;
-    let mut state = flight.state().clone();
-    state.wind.sampled = true;
-    state.wind.timer = Real::MAX;
-    let mut out = Output::new(&aircraft);
-    let mut calm = ConstantWind::calm();
-    let mut env = Environment {
-        weather: &mut calm,
-        agl,
-    };
-    model::step(
-        &aircraft, &mut state, &body, &inputs, &mut env, dt, &mut out,
-    );
-    world.flight_mut(id)?.state_mut().signals = state.signals;
-    Ok(())
-}
-
-/// Forget the smoothed AGL and gLoad and the previous velocity, so a teleport does not show up as a
-/// spike in the signals.
-pub(crate) fn restart_smoothing(state: &mut State) {
-    state.agl_smoothed = None;
-    state.prev_velocity = None;
-    state.g_load = 1.0;
 }
 
 /// The trim as the dict `Sim.trim` returns (the keys of `pfc.types.Trim`).
@@ -328,9 +248,7 @@ impl StateArgs {
         if let Some(w) = self.angular_velocity {
             s.angular_velocity = w;
         }
-        world.set_body_state(id, &s)?;
-        restart_smoothing(world.flight_mut(id)?.state_mut());
-        refresh_signals(world, id)
+        Ok(world.teleport(id, &s)?)
     }
 }
 

@@ -504,7 +504,7 @@ impl Sim {
             let id = self.id(aircraft)?;
             let a = self.entries[id.0 as usize].aircraft.clone();
             let t = flight::solve_trim(&a, airspeed, altitude)?;
-            flight::place_trimmed(self.world.get_mut(), id, &t)?;
+            self.world.get_mut().retrim(id, &t)?;
             Ok(t)
         })?;
         flight::trim_dict(py, &t)
