@@ -18,10 +18,23 @@
 //! 7. **Signals** are published in [`FlightBody::signals`].
 //!
 //! Impulses change the velocity at once and never pile up between steps, unlike rapier's
-//! persistent `add_force`. The body must have valid mass properties before the first step (see
-//! [`crate::world`] for how the [`crate::World`] ensures it), must not sleep (`can_sleep(false)`),
-//! and rapier's 400 m/s speed cap should be lifted (`normalized_max_linear_velocity = Real::MAX`)
-//! so that the guards, not the solver, set the limits.
+//! persistent `add_force`.
+//!
+//! # What the body needs
+//!
+//! [`crate::scene::insert_aircraft`] builds a body that has all of it (and [`crate::World`] uses
+//! it); a body of your own must have:
+//!
+//! - **The definition's mass properties**, computed before the first step: rapier computes a
+//!   body's mass during a step, so impulses applied to a new body before its first step are lost
+//!   unless `recompute_mass_properties_from_colliders` ran; and colliders of rapier's default
+//!   density add their own mass (the trainer's give a 5.9 kg aircraft that tumbles at the speed
+//!   cap). In debug builds [`FlightBody::apply`] panics when the body's mass is zero or more than
+//!   [`MASS_TOLERANCE`] off the definition's; [`FlightBody::check_mass`] is the same check as a
+//!   `Result`, for release builds.
+//! - **No sleeping** (`can_sleep(false)`): a sleeping body ignores impulses.
+//! - **rapier's 400 m/s speed cap lifted** and **one solver substep** in flight:
+//!   [`crate::scene::integration_parameters`] says why.
 
 use std::sync::Arc;
 
@@ -31,9 +44,49 @@ use pfc_core::math::{Real, Vec3};
 use pfc_core::model::{self, Environment, Inputs, Output, State};
 use pfc_core::signals::Signals;
 use rapier3d::math::{Pose, Vector};
-use rapier3d::prelude::{RigidBodyHandle, RigidBodySet};
+use rapier3d::prelude::{RigidBody, RigidBodyHandle, RigidBodySet};
 
 use crate::convert;
+
+/// How far a flown body's mass may be from the definition's, as a fraction (1 %): the World's
+/// bodies carry the definition's mass exactly; a body off by more has colliders that add mass of
+/// their own (rapier's default density) or mass properties of another aircraft, and flies wrong.
+pub const MASS_TOLERANCE: Real = 0.01;
+
+/// A rigid body whose mass does not fit its aircraft ([`FlightBody::check_mass`]).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct MassMismatch {
+    /// The definition's mass, kg.
+    pub definition_kg: Real,
+    /// The rigid body's mass, kg (0 before rapier computed it).
+    pub body_kg: Real,
+}
+
+impl std::fmt::Display for MassMismatch {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        if self.body_kg == 0.0 {
+            write!(
+                f,
+                "the rigid body's mass is 0: its mass properties were not computed yet, so \
+                 impulses before the first step would be lost (call \
+                 `recompute_mass_properties_from_colliders` after inserting its colliders, or use \
+                 pfc_rapier::scene::insert_aircraft)"
+            )
+        } else {
+            write!(
+                f,
+                "the rigid body's mass is {} kg, the aircraft's {} kg (more than {} % apart): give \
+                 the body the definition's mass properties and massless colliders \
+                 (pfc_rapier::scene::insert_aircraft does)",
+                self.body_kg,
+                self.definition_kg,
+                MASS_TOLERANCE * 100.0
+            )
+        }
+    }
+}
+
+impl std::error::Error for MassMismatch {}
 
 /// A flight model driving one rapier rigid body.
 #[derive(Clone, Debug)]
@@ -101,10 +154,41 @@ impl FlightBody {
         &self.state.signals
     }
 
+    /// Check that `body` can carry this aircraft: its mass is non-zero (computed) and within
+    /// [`MASS_TOLERANCE`] of the definition's. [`FlightBody::apply`] runs this check in debug
+    /// builds and panics on failure; call it yourself to catch the mistake in release builds.
+    pub fn check_mass(&self, body: &RigidBody) -> Result<(), MassMismatch> {
+        let definition_kg = self.aircraft.def().mass;
+        let body_kg = body.mass();
+        let close = (body_kg - definition_kg).abs() <= MASS_TOLERANCE * definition_kg;
+        if body_kg > 0.0 && close {
+            Ok(())
+        } else {
+            Err(MassMismatch {
+                definition_kg,
+                body_kg,
+            })
+        }
+    }
+
+    /// Forget the smoothed AGL and gLoad and the previous velocity, so that a jump of the body
+    /// (a teleport, a re-trim) does not show up as a spike in the `altitudeAGL` and `gLoad`
+    /// signals.
+    pub fn restart_smoothing(&mut self) {
+        let state = &mut self.state;
+        state.agl_smoothed = None;
+        state.prev_velocity = None;
+        state.g_load = 1.0;
+    }
+
     /// Run one tick of `dt` seconds on the body and apply its impulses (see the [module](self)
     /// docs for the order). `env.agl` is the raw height above ground, m.
     ///
     /// Returns `None`, and does nothing, when the body is not in `bodies`.
+    ///
+    /// # Panics
+    ///
+    /// In debug builds, when the body's mass does not fit the aircraft ([`FlightBody::check_mass`]).
     pub fn apply(
         &mut self,
         bodies: &mut RigidBodySet,
@@ -112,6 +196,10 @@ impl FlightBody {
         dt: Real,
     ) -> Option<&Output> {
         let body = bodies.get_mut(self.handle)?;
+        #[cfg(debug_assertions)]
+        if let Err(e) = self.check_mass(body) {
+            panic!("FlightBody::apply: {e}");
+        }
         // 1. Read.
         let state = convert::body_state(body);
         model::step(

@@ -61,6 +61,7 @@
 #![forbid(unsafe_code)]
 #![warn(missing_docs)]
 
+pub mod agl;
 pub mod body;
 pub mod convert;
 pub mod debug;
@@ -69,6 +70,7 @@ mod id;
 pub mod pilot;
 pub mod presets;
 pub mod replica;
+pub mod scene;
 pub mod snapshot;
 pub mod trim;
 pub mod world;
@@ -81,4 +83,6 @@ pub use rapier3d;
 pub use replica::Replica;
 pub use snapshot::WorldSnapshot;
 pub use trim::Trim;
-pub use world::{AircraftId, AircraftPose, FarColliders, Ground, Role, Spawn, World, WorldConfig};
+pub use world::{
+    AircraftId, AircraftPose, FarColliders, Ground, Role, Spawn, World, WorldConfig, attitude,
+};

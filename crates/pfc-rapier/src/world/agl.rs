@@ -1,16 +1,16 @@
-//! The AGL rays: straight down from each aircraft into the scene colliders, ignoring every
-//! aircraft ([`World::height_above_ground`]).
+//! The world's AGL rays: straight down from each aircraft into the scene colliders, ignoring every
+//! aircraft ([`World::height_above_ground`]). The ray itself is [`crate::agl`]'s, shared with
+//! scenes of your own.
 
-use pfc_core::math::{self, Real, Vec3};
+use pfc_core::math::{Real, Vec3};
 use rapier3d::prelude::*;
 
-use super::config::{AIRCRAFT_GROUPS, MAX_AGL_M};
 use super::state::World;
-use crate::convert;
+use crate::agl::{agl_filter, cast_among, cast_through};
 
 impl World {
     /// Height above the scene straight below a world point, m, ignoring every aircraft; up to
-    /// [`MAX_AGL_M`].
+    /// [`MAX_AGL_M`](super::MAX_AGL_M). Right before the first step too.
     pub fn height_above_ground(&self, point: Vec3) -> Real {
         let mut scene = Vec::new();
         scene_colliders(&self.bodies, &self.colliders, &mut scene);
@@ -35,15 +35,6 @@ impl World {
 /// Scenes with at most this many colliders are ray-cast collider by collider, which is faster than
 /// walking a broad phase full of aircraft colliders and gives the same answer.
 pub const AGL_BRUTE_FORCE_MAX_COLLIDERS: usize = 32;
-
-/// The query filter of the AGL rays: everything but the aircraft group (and the excluded body).
-pub(super) fn agl_filter(exclude: Option<RigidBodyHandle>) -> QueryFilter<'static> {
-    QueryFilter {
-        groups: Some(AIRCRAFT_GROUPS),
-        exclude_rigid_body: exclude,
-        ..Default::default()
-    }
-}
 
 /// Fill `out` with the enabled scene colliders: those an AGL ray may hit. Returns whether any of
 /// them is attached to a dynamic or kinematic body.
@@ -70,12 +61,13 @@ pub(super) fn scene_colliders(
     moving
 }
 
-/// The AGL ray: straight down from `from`, up to [`MAX_AGL_M`], into the scene colliders only.
+/// The AGL ray: straight down from `from`, up to [`MAX_AGL_M`](super::MAX_AGL_M), into the scene
+/// colliders only.
 ///
 /// `scene` lists the scene colliders ([`scene_colliders`]). With `use_bvh` the ray walks the broad
-/// phase; otherwise it tests the listed colliders one by one: that is the only correct way when
-/// colliders were added since the last rapier step (the broad phase does not know them yet), and
-/// the faster one for a small scene.
+/// phase; otherwise it tests the listed colliders one by one ([`crate::agl::height_above_ground`]'s
+/// way): that is the only correct way when colliders were added since the last rapier step (the
+/// broad phase does not know them yet), and the faster one for a small scene.
 #[allow(clippy::too_many_arguments)]
 pub(super) fn cast_agl(
     broad_phase: &BroadPhaseBvh,
@@ -87,26 +79,14 @@ pub(super) fn cast_agl(
     exclude: Option<RigidBodyHandle>,
     from: Vec3,
 ) -> Real {
-    if !math::is_finite_vec(&from) {
-        return MAX_AGL_M;
+    if use_bvh {
+        return cast_through(broad_phase, narrow_phase, bodies, colliders, exclude, from);
     }
-    let ray = Ray::new(convert::to_rapier_vec(from), Vector::new(0.0, -1.0, 0.0));
-    if !use_bvh {
-        return scene
+    cast_among(
+        scene
             .iter()
             .filter_map(|h| colliders.get(*h))
-            .filter(|c| exclude.is_none() || c.parent() != exclude)
-            .filter_map(|c| c.shape().cast_ray(c.position(), &ray, MAX_AGL_M, true))
-            .fold(MAX_AGL_M, Real::min);
-    }
-    let qp = broad_phase.as_query_pipeline(
-        narrow_phase.query_dispatcher(),
-        bodies,
-        colliders,
-        agl_filter(exclude),
-    );
-    match qp.cast_ray(&ray, MAX_AGL_M, true) {
-        Some((_, toi)) => toi,
-        None => MAX_AGL_M,
-    }
+            .filter(|c| exclude.is_none() || c.parent() != exclude),
+        from,
+    )
 }

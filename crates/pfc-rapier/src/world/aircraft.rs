@@ -5,15 +5,16 @@ use std::sync::Arc;
 
 use pfc_core::aircraft::{Aircraft, ColliderKind};
 use pfc_core::math::{Real, Vec3};
-use pfc_core::model::{self, BodyState, Environment, Output, State};
+use pfc_core::model::{self, BodyState, Environment, Output};
 use pfc_core::wind::ConstantWind;
 use rapier3d::prelude::*;
 
-use super::config::{AIRCRAFT_GROUPS, Role};
-use super::spawn::{AircraftPose, Spawn, attitude, default_gust_seed, heading_deg};
+use super::config::Role;
+use super::spawn::{AircraftPose, Spawn, default_gust_seed, heading_deg};
 use super::state::{Slot, World};
 use crate::body::FlightBody;
 use crate::convert;
+use crate::scene;
 use crate::error::Error;
 use crate::id::AircraftId;
 use crate::replica::Replica;
@@ -31,59 +32,23 @@ impl World {
         self.spawn(aircraft, &Spawn::new(pose).velocity(velocity))
     }
 
-    /// Add an aircraft with every option of [`Spawn`].
+    /// Add an aircraft with every option of [`Spawn`]: its body and colliders as
+    /// [`scene::insert_aircraft`] builds them (kinematic on a replica), and its signals computed
+    /// for the spawn state at once ([`World::refresh_signals`]), so that they read the spawn's
+    /// altitude and airspeed before the first step.
     pub fn spawn(&mut self, aircraft: impl Into<Arc<Aircraft>>, spawn: &Spawn) -> AircraftId {
         let aircraft: Arc<Aircraft> = aircraft.into();
-        let def = aircraft.def();
-        let mass = MassProperties::new(
-            convert::array_to_rapier(def.center_of_mass),
-            def.mass,
-            convert::array_to_rapier(def.inertia),
-        );
         let builder = match self.config.role {
             Role::Authority => RigidBodyBuilder::dynamic(),
             Role::Replica => RigidBodyBuilder::kinematic_position_based(),
         };
-        let body = builder
-            .pose(convert::to_rapier_pose(
-                spawn.pose.position,
-                spawn.pose.orientation,
-            ))
-            .linvel(convert::to_rapier_vec(spawn.velocity))
-            .angvel(convert::to_rapier_vec(spawn.angular_velocity))
-            .additional_mass_properties(mass)
-            .can_sleep(false)
-            // Bullet CCD is switched on by `step` when the scene has moving bodies.
-            .ccd_enabled(false)
-            .build();
-        let handle = self.bodies.insert(body);
-        let mut colliders = Vec::with_capacity(def.colliders.len());
-        for c in &def.colliders {
-            let shape = match c.kind {
-                ColliderKind::Cuboid => {
-                    let [x, y, z] = c.half_extents;
-                    ColliderBuilder::cuboid(x, y, z)
-                }
-                ColliderKind::Ball => ColliderBuilder::ball(c.radius),
-                ColliderKind::Capsule => ColliderBuilder::capsule_z(c.half_height, c.radius),
-            };
-            let offset = convert::array_to_rapier(c.position);
-            let collider = shape
-                .translation(offset)
-                .mass_properties(massless_at(offset))
-                .friction(c.friction)
-                .friction_combine_rule(CoefficientCombineRule::Min)
-                .restitution(c.restitution)
-                .restitution_combine_rule(CoefficientCombineRule::Min)
-                .collision_groups(AIRCRAFT_GROUPS)
-                .solver_groups(AIRCRAFT_GROUPS)
-                .build();
-            colliders.push(
-                self.colliders
-                    .insert_with_parent(collider, handle, &mut self.bodies),
-            );
-        }
-        self.bodies[handle].recompute_mass_properties_from_colliders(&self.colliders);
+        let (handle, colliders) = scene::insert_body(
+            &mut self.bodies,
+            &mut self.colliders,
+            &aircraft,
+            spawn,
+            builder,
+        );
         let index = self.slots.len() as u32;
         let (flight, replica) = self.start_flight(handle, aircraft.clone(), spawn, index);
         self.slots.push(Some(Slot {
@@ -95,7 +60,10 @@ impl World {
             colliders_on: true,
             near: true,
         }));
-        AircraftId(index)
+        let id = AircraftId(index);
+        let refreshed = self.refresh_signals(id);
+        debug_assert!(refreshed.is_ok(), "the aircraft was just added");
+        id
     }
 
     /// The flight model (and, on a replica, the replicated signals) of aircraft `index` as it
@@ -113,14 +81,7 @@ impl World {
             .gust_seed
             .unwrap_or_else(|| default_gust_seed(self.config.seed, index));
         let replica = (self.config.role == Role::Replica).then(|| Replica::new(&aircraft));
-        let mut flight = FlightBody::with_gust_seed(handle, aircraft, seed);
-        flight.inputs = spawn.inputs;
-        if let Some(rpm) = spawn.engine_rpm {
-            for e in flight.state_mut().engines.iter_mut() {
-                e.rpm = rpm;
-            }
-        }
-        (flight, replica)
+        (scene::start_flight(handle, aircraft, spawn, seed), replica)
     }
 
     /// Add an aircraft trimmed for steady level flight at `airspeed_ms` (calm air) at `position`,
@@ -135,7 +96,7 @@ impl World {
     ) -> Result<(AircraftId, Trim), Error> {
         let aircraft: Arc<Aircraft> = aircraft.into();
         let t = trim::level(&aircraft, airspeed_ms, position.y)?;
-        let body = trimmed_body_state(position, heading_deg, &t);
+        let body = scene::trimmed_body_state(position, heading_deg, &t);
         let spawn = Spawn::new(AircraftPose::new(body.position, body.orientation))
             .velocity(body.linear_velocity)
             .controls(t.controls())
@@ -146,7 +107,8 @@ impl World {
     /// Put aircraft `id` back where `spawn` starts it, as [`World::spawn`] would have: the spawn's
     /// pose and velocities, its inputs, a fresh flight model (engines at the spawn's RPM or at
     /// rest, wind clocks at zero, the spawn's gust seed or the world's default one for this id,
-    /// signals zero until the next step). The body, its colliders and the id stay.
+    /// signals recomputed for the spawn state at once, [`World::refresh_signals`]). The body, its
+    /// colliders and the id stay.
     pub fn respawn(&mut self, id: AircraftId, spawn: &Spawn) -> Result<(), Error> {
         self.set_body_state(
             id,
@@ -175,7 +137,7 @@ impl World {
                 }
             }
         }
-        Ok(())
+        self.refresh_signals(id)
     }
 
     /// Put aircraft `id` in the trimmed level flight `t` at the altitude `t.altitude_m`, over the
@@ -186,18 +148,9 @@ impl World {
     pub fn retrim(&mut self, id: AircraftId, t: &Trim) -> Result<(), Error> {
         let now = self.body_state(id)?;
         let position = Vec3::new(now.position.x, t.altitude_m, now.position.z);
-        let body = trimmed_body_state(position, heading_deg(now.orientation), t);
+        let body = scene::trimmed_body_state(position, heading_deg(now.orientation), t);
         self.set_body_state(id, &body)?;
-        let flight = self.flight_mut(id)?;
-        let controls = t.controls();
-        flight.inputs.controls = controls;
-        let state = flight.state_mut();
-        for e in state.engines.iter_mut() {
-            e.rpm = t.rpm;
-        }
-        state.applied = controls;
-        state.flap_angle_deg = 0.0;
-        restart_smoothing(state);
+        self.flight_mut(id)?.settle_trimmed(t);
         self.refresh_signals(id)
     }
 
@@ -208,7 +161,7 @@ impl World {
     /// [`World::set_body_state`] to change the body alone.
     pub fn teleport(&mut self, id: AircraftId, state: &BodyState) -> Result<(), Error> {
         self.set_body_state(id, state)?;
-        restart_smoothing(self.flight_mut(id)?.state_mut());
+        self.flight_mut(id)?.restart_smoothing();
         self.refresh_signals(id)
     }
 
@@ -276,19 +229,6 @@ impl World {
     }
 }
 
-/// Mass properties of no mass for a collider at `offset` in its body: once rapier moves them to the
-/// body frame they are exactly zero, so rapier's sum over the colliders skips them and the body's
-/// mass properties are exactly the definition's, whether the colliders are enabled or not. (A
-/// collider of density 0 has zero mass but a centre of mass at `offset`; rapier's sum then runs the
-/// definition's inertia through an eigen-decomposition, a last-bit rounding that would also differ
-/// with the colliders off, [`FarColliders::Disable`].)
-fn massless_at(offset: Vector) -> MassProperties {
-    MassProperties {
-        local_com: -offset,
-        ..MassProperties::default()
-    }
-}
-
 /// The radius of a sphere about the centre of mass that holds every collider of `aircraft`, m.
 fn collider_radius(aircraft: &Aircraft) -> Real {
     let def = aircraft.def();
@@ -304,25 +244,4 @@ fn collider_radius(aircraft: &Aircraft) -> Real {
             (convert::array_to_rapier(c.position) - com).length() + extent
         })
         .fold(0.0, Real::max)
-}
-
-/// The body state of trimmed level flight `t` at `position`, toward `heading_deg`: wings level,
-/// the trim's pitch attitude, the trim airspeed along the level heading (m/s), no rotation.
-fn trimmed_body_state(position: Vec3, heading_deg: Real, t: &Trim) -> BodyState {
-    let pose = AircraftPose::from_attitude(position, heading_deg, t.pitch_deg, 0.0);
-    let level = attitude(heading_deg, 0.0, 0.0) * -Vec3::z();
-    BodyState {
-        position,
-        orientation: pose.orientation,
-        linear_velocity: level * t.airspeed_ms,
-        angular_velocity: Vec3::zeros(),
-    }
-}
-
-/// Forget the smoothed AGL and gLoad and the previous velocity, so that a jump of the body does
-/// not show up as a spike in the signals.
-fn restart_smoothing(state: &mut State) {
-    state.agl_smoothed = None;
-    state.prev_velocity = None;
-    state.g_load = 1.0;
 }

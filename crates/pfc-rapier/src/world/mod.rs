@@ -64,9 +64,9 @@
 
 mod agl;
 mod aircraft;
-mod config;
+pub(crate) mod config;
 mod digest;
-mod spawn;
+pub(crate) mod spawn;
 mod state;
 mod step;
 

@@ -5,9 +5,10 @@ use pfc_core::math::Real;
 use pfc_core::model::Environment;
 use rapier3d::prelude::*;
 
-use super::agl::{AGL_BRUTE_FORCE_MAX_COLLIDERS, agl_filter, cast_agl, scene_colliders};
+use super::agl::{AGL_BRUTE_FORCE_MAX_COLLIDERS, cast_agl, scene_colliders};
 use super::config::{FarColliders, MAX_AGL_M, Role};
 use super::state::World;
+use crate::agl::agl_filter;
 use crate::convert;
 
 impl World {
