@@ -40,9 +40,13 @@ clippy:
 doc:
 	RUSTDOCFLAGS="-D warnings" $(CARGO) doc --workspace --no-deps
 
+## test-rust: every Rust test and doctest, then the own_scene example (a rapier scene of your own
+## flying 60 s; it exits non-zero if the altitude drifts). The dev profile runs it in about 0.1 s
+## (deps at opt-level 2) and reuses the test build, so no release build is needed.
 test-rust:
 	$(CARGO) test --workspace --exclude pfc-py --all-targets
 	$(CARGO) test --workspace --exclude pfc-py --doc
+	$(CARGO) run --example own_scene
 
 ## Bit-identical replays under rapier's enhanced-determinism, with a golden digest. Separate
 ## target dir: the feature rebuilds rapier and nalgebra with libm.
