@@ -83,7 +83,10 @@ fn fly() -> Result<Real, pfc::rapier::Error> {
     let mut drift: Real = 0.0;
     let steps = (FLIGHT_S / DT).round() as u64;
     let print_every = (PRINT_EVERY_S / DT).round() as u64;
-    println!("{:>5} {:>9} {:>9} {:>10}", "t s", "alt m", "AGL m", "IAS km/h");
+    println!(
+        "{:>5} {:>9} {:>9} {:>10}",
+        "t s", "alt m", "AGL m", "IAS km/h"
+    );
     for step in 1..=steps {
         // 1. AGL (right before the first step too), 2. the flight model, 3. rapier.
         let here = convert::to_core_vec(bodies[flight.handle()].translation());

@@ -36,7 +36,8 @@ impl Scene {
     fn new(params: IntegrationParameters) -> Self {
         let mut colliders = ColliderSet::new();
         colliders.insert(
-            ColliderBuilder::cuboid(20_000.0, 2.0, 20_000.0).translation(Vector::new(0.0, -2.0, 0.0)),
+            ColliderBuilder::cuboid(20_000.0, 2.0, 20_000.0)
+                .translation(Vector::new(0.0, -2.0, 0.0)),
         );
         Self {
             bodies: RigidBodySet::new(),
@@ -135,11 +136,13 @@ fn agl_before_the_first_step_is_the_true_height() {
     );
     assert!((below - 500.5).abs() < 0.01, "{below}");
     // A 120 m building added now is seen at once.
-    s.colliders.insert(
-        ColliderBuilder::cuboid(10.0, 60.0, 10.0).translation(Vector::new(0.0, 60.0, 0.0)),
-    );
+    s.colliders
+        .insert(ColliderBuilder::cuboid(10.0, 60.0, 10.0).translation(Vector::new(0.0, 60.0, 0.0)));
     let agl = s.agl(&plane.flight);
-    assert!((agl - 380.0).abs() < 0.01, "AGL {agl} m over a 120 m building");
+    assert!(
+        (agl - 380.0).abs() < 0.01,
+        "AGL {agl} m over a 120 m building"
+    );
 }
 
 #[test]
@@ -170,7 +173,10 @@ fn an_inserted_body_has_the_definitions_mass_before_any_step() {
     let body = &mut s.bodies[plane.handle()];
     assert_eq!(body.mass(), 1043.0);
     assert!(!body.is_sleeping());
-    assert_eq!(plane.colliders.len(), presets::trainer().def().colliders.len());
+    assert_eq!(
+        plane.colliders.len(),
+        presets::trainer().def().colliders.len()
+    );
     assert_eq!(plane.flight.check_mass(body), Ok(()));
     // 1043 N·s up, at the centre of mass, before the first step: 1 m/s up.
     let com = body.center_of_mass();
@@ -262,7 +268,10 @@ fn insert_trimmed_starts_in_the_trim() {
     assert!(f.state().engines.iter().all(|e| e.rpm == t.rpm));
     assert_eq!(f.state().applied, t.controls());
     let v = s.bodies[plane.handle()].linvel();
-    assert!((v.length() - 50.0).abs() < 1e-4 && v.y.abs() < 1e-4, "{v:?}");
+    assert!(
+        (v.length() - 50.0).abs() < 1e-4 && v.y.abs() < 1e-4,
+        "{v:?}"
+    );
 }
 
 /// A trainer on a body of default density and no mass properties: its colliders weigh 5.9 kg.
@@ -326,7 +335,11 @@ fn a_spawned_or_respawned_aircraft_reads_its_state_before_any_step() {
     let s = w.signals(id).unwrap();
     assert_eq!(s.altitude_m, 500.0);
     assert!((s.airspeed_kmh - 180.0).abs() < 0.01, "{}", s.airspeed_kmh);
-    assert!((s.altitude_agl_m - 500.0).abs() < 0.01, "{}", s.altitude_agl_m);
+    assert!(
+        (s.altitude_agl_m - 500.0).abs() < 0.01,
+        "{}",
+        s.altitude_agl_m
+    );
     for _ in 0..60 {
         w.step();
     }
@@ -336,4 +349,3 @@ fn a_spawned_or_respawned_aircraft_reads_its_state_before_any_step() {
     assert_eq!(s.altitude_m, 800.0);
     assert!((s.airspeed_kmh - 144.0).abs() < 0.01, "{}", s.airspeed_kmh);
 }
-

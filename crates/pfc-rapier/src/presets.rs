@@ -6,6 +6,10 @@
 //! | `glider` | sailplane, 400 kg, AR 18.75 | `num_engines = 0` |
 //! | `twin` | light twin, 2000 kg, two 2.5 kN engines on the wings | engine 1 left, engine 2 right |
 //!
+//! **[`load`]`(name)` is the way to get a preset**: it takes any name of [`NAMES`] and fails with
+//! the list of valid names otherwise. [`trainer`] is a convenience that calls it for the default
+//! aircraft; [`load_def`] gives a definition to edit, [`load_file`] your own TOML file.
+//!
 //! The files live in `crates/pfc-rapier/presets/*.toml` and are embedded with `include_str!`. Every
 //! load validates the definition; an error names the file, the field and the reason:
 //! `my.toml: surfaces[0].chord: must be > 0, got -1.0`.
@@ -98,8 +102,8 @@ pub fn load_file(path: impl AsRef<Path>) -> Result<Aircraft, Error> {
     parse(&text, &path.display().to_string()).map(|(_, a)| a)
 }
 
-/// The default aircraft, the `trainer` (the embedded file is checked by the tests, so this cannot
-/// fail).
+/// The default aircraft, the `trainer`: a convenience for `load("trainer")` (the embedded file is
+/// checked by the tests, so this cannot fail). [`load`] is the way for every preset.
 pub fn trainer() -> Aircraft {
     load(DEFAULT).expect("the embedded trainer preset is valid")
 }

@@ -111,8 +111,13 @@ pub fn insert_aircraft(
     spawn: &Spawn,
 ) -> AircraftBody {
     let aircraft: Arc<Aircraft> = aircraft.into();
-    let (handle, handles) =
-        insert_body(bodies, colliders, &aircraft, spawn, RigidBodyBuilder::dynamic());
+    let (handle, handles) = insert_body(
+        bodies,
+        colliders,
+        &aircraft,
+        spawn,
+        RigidBodyBuilder::dynamic(),
+    );
     AircraftBody {
         flight: start_flight(handle, aircraft, spawn, spawn.gust_seed.unwrap_or(0.0)),
         colliders: handles,

@@ -14,10 +14,10 @@ use super::spawn::{AircraftPose, Spawn, default_gust_seed, heading_deg};
 use super::state::{Slot, World};
 use crate::body::FlightBody;
 use crate::convert;
-use crate::scene;
 use crate::error::Error;
 use crate::id::AircraftId;
 use crate::replica::Replica;
+use crate::scene;
 use crate::trim::{self, Trim};
 
 impl World {

@@ -23,6 +23,8 @@
 //!   exactly zero in the body frame, so the body's are exactly the definition's), and the mass is valid
 //!   before the first step (`recompute_mass_properties_from_colliders` right after insertion); the
 //!   bodies never sleep; the flight model applies impulses, so no force piles up between steps.
+//!   The aircraft bodies are built by [`crate::scene::insert_aircraft`]'s code, which you can use
+//!   in a scene of your own; the AGL ray is [`crate::agl`]'s.
 //! - **Work only where it matters**: rapier's CCD runs only in the steps where an aircraft can
 //!   reach a scene collider ([`WorldConfig::ccd`]); when the world holds no bodies but the
 //!   aircraft, an aircraft far from the scene is solved in one substep instead of
