@@ -36,7 +36,7 @@ use crate::world::spawn::{AircraftPose, Spawn, attitude};
 /// that holds the aircraft up changes its velocity at once, while rapier spreads gravity over its
 /// N substeps. The velocity ends the step the same either way, but the position integrates the
 /// lift over the whole step and gravity only over (N + 1)/(2N) of it: a trimmed aircraft climbs
-/// g·h·(N − 1)/(2N), 3.1 cm/s at 120 Hz with rapier's default N = 4 (0.84 m in 30 s in a test),
+/// g·h·(N − 1)/(2N), 3.1 cm/s at 120 Hz with rapier's default N = 4 (the trainer at 50 m/s: 1.97 m in 60 s),
 /// while its `climbRate` reads zero. With N = 1 lift and gravity act over the same whole step
 /// (symplectic Euler) and level flight stays level. The extra substeps are for stiff contacts; an
 /// aircraft on or near the ground gets them back per body (see [`integration_parameters`]).
@@ -172,8 +172,8 @@ impl FlightBody {
     /// The other inputs (health, failures) are kept.
     ///
     /// A model left at [`FlightBody::new`]'s rest state, RPM 0, on a body given the trim's
-    /// velocity has no thrust until its engines spool up: the trainer sank 10 m into a long
-    /// phugoid. Give the rigid body [`trimmed_body_state`] too.
+    /// velocity has no thrust until its engines spool up: the trainer sank 10 m into an
+    /// oscillation. Give the rigid body [`trimmed_body_state`] too.
     pub fn settle_trimmed(&mut self, t: &Trim) {
         let controls = t.controls();
         self.inputs.controls = controls;
