@@ -37,9 +37,10 @@ use crate::world::spawn::{AircraftPose, Spawn, attitude};
 /// N substeps. The velocity ends the step the same either way, but the position integrates the
 /// lift over the whole step and gravity only over (N + 1)/(2N) of it: a trimmed aircraft climbs
 /// g·h·(N − 1)/(2N), 3.1 cm/s at 120 Hz with rapier's default N = 4 (the trainer at 50 m/s:
-/// 1.97 m in 60 s), while its `climbRate` reads zero. With N = 1 lift and gravity act over the same whole step
-/// (symplectic Euler) and level flight stays level. The extra substeps are for stiff contacts; an
-/// aircraft on or near the ground gets them back per body (see [`integration_parameters`]).
+/// 1.97 m in 60 s), while its `climbRate` reads zero. With N = 1 lift and gravity act over the
+/// same whole step (symplectic Euler) and level flight stays level. The extra substeps are for
+/// stiff contacts; an aircraft on or near the ground gets them back per body (see
+/// [`integration_parameters`]).
 pub const FLIGHT_SOLVER_ITERATIONS: usize = 1;
 
 /// rapier's default solver substeps, which contacts (wheels on a runway) want: what
