@@ -462,7 +462,7 @@ pub struct Aircraft {
     engine_mounts: Vec<Vec3>,
     center_of_mass: Vec3,
     max_deflection: Real,
-    lanes: Vec<crate::model::PanelLanes>,
+    lanes: Vec<crate::lanes::PanelLanes>,
 }
 
 impl Aircraft {
@@ -486,9 +486,9 @@ impl Aircraft {
     pub fn max_deflection(&self) -> Real {
         self.max_deflection
     }
-    /// The panels' geometry in the tick's vector lanes, one entry per [`crate::model::LANES`]
+    /// The panels' geometry in the tick's vector lanes, one entry per [`crate::lanes::LANES`]
     /// panels.
-    pub(crate) fn panel_lanes(&self) -> &[crate::model::PanelLanes] {
+    pub(crate) fn panel_lanes(&self) -> &[crate::lanes::PanelLanes] {
         &self.lanes
     }
     /// Number of engines.
@@ -679,7 +679,7 @@ impl AircraftDef {
         };
         Ok(Aircraft {
             def: self.clone(),
-            lanes: crate::model::PanelLanes::build(&panels),
+            lanes: crate::lanes::PanelLanes::build(&panels),
             panels,
             engine_mounts,
             center_of_mass: com,

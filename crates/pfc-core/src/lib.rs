@@ -97,6 +97,7 @@ pub mod controls;
 pub mod damping;
 pub mod engine;
 pub mod guards;
+mod lanes;
 pub mod math;
 pub mod model;
 pub mod signals;

@@ -1,0 +1,307 @@
+//! The tick's vector-lane kernel: up to [`LANES`] panels evaluated side by side.
+//!
+//! The angles of attack, the forces, their rotation to the world and the world points of a batch of
+//! panels run component by component (a structure of arrays), so that the compiler keeps them in
+//! vector registers; the lift models, which branch, run one panel at a time (the spec model's
+//! attached flow runs in the lanes too). Every number is the one [`crate::aero::surface_force`]
+//! gives panel by panel, bit for bit (`tests/tick.rs` checks).
+
+use alloc::vec::Vec;
+
+use crate::aero::{self, Coefficients};
+use crate::aircraft::Panel;
+use crate::guards;
+use crate::math::{self, Quat, Real, Vec3};
+
+/// A 3×3 matrix of [`Real`]: the body-to-world rotation of one tick.
+pub(crate) type Mat3 = nalgebra::Matrix3<Real>;
+
+/// Panels the tick evaluates side by side: two rows of four `f32` vector lanes.
+pub(crate) const LANES: usize = 8;
+
+/// What the tick's panel lanes need of the body this tick.
+pub(crate) struct TickFrame {
+    /// Body to world (the force rotation, bit for bit the same as `rotation * force`).
+    pub(crate) rotation: Quat,
+    /// The same rotation as a matrix, for the points.
+    pub(crate) matrix: Mat3,
+    /// World position of the body origin, m.
+    pub(crate) position: Vec3,
+    /// Tick length, s.
+    pub(crate) dt: Real,
+}
+
+/// Up to [`LANES`] panels' geometry, component by component (a structure of arrays), built once by
+/// validation so that the tick runs the panels' shared arithmetic in vector registers: the flow's
+/// angle of attack, the forces and their rotation to the world, and the world points. Only the lift
+/// models, which branch, run one panel at a time.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub(crate) struct PanelLanes {
+    normal: [[Real; LANES]; 3],
+    forward: [[Real; LANES]; 3],
+    span: [[Real; LANES]; 3],
+    position: [[Real; LANES]; 3],
+    arm: [[Real; LANES]; 3],
+    area: [Real; LANES],
+    chord: [Real; LANES],
+    /// The lane's panel uses the spec model, whose attached flow the lanes evaluate themselves.
+    spec: [bool; LANES],
+    /// The spec model's constants: a, α0, αs−, αs+, Cf, 1/(π·AR·e), k and E.
+    lift_slope: [Real; LANES],
+    zero_lift_aoa: [Real; LANES],
+    stall_low: [Real; LANES],
+    stall_high: [Real; LANES],
+    skin_friction: [Real; LANES],
+    induced: [Real; LANES],
+    post_stall_drag: [Real; LANES],
+    flap_fraction: [Real; LANES],
+}
+
+/// Each lane's airflow ([`aero::PanelAirflow`], component by component).
+#[derive(Clone, Copy, Default)]
+pub(crate) struct LaneFlow {
+    /// Unit direction.
+    v: [[Real; LANES]; 3],
+    /// Dynamic pressure, Pa.
+    q: [Real; LANES],
+    /// |v|, m/s.
+    pub(crate) speed: [Real; LANES],
+    /// The panel makes a force.
+    on: [bool; LANES],
+}
+
+impl LaneFlow {
+    pub(crate) fn set(&mut self, k: usize, f: &aero::PanelAirflow) {
+        for d in 0..3 {
+            self.v[d][k] = f.direction[d];
+        }
+        self.q[k] = f.dynamic_pressure;
+        self.speed[k] = f.speed;
+        self.on[k] = f.active;
+    }
+}
+
+/// What [`PanelLanes::evaluate`] gives back, lane by lane.
+#[derive(Default)]
+pub(crate) struct LaneOutput {
+    pub(crate) alpha: [Real; LANES],
+    pub(crate) cl: [Real; LANES],
+    pub(crate) cd: [Real; LANES],
+    pub(crate) cm: [Real; LANES],
+    /// Force, world frame, N.
+    pub(crate) force: [[Real; LANES]; 3],
+    /// Force times dt, N·s.
+    pub(crate) impulse: [[Real; LANES]; 3],
+    /// Couple, body frame, N·m.
+    pub(crate) torque: [[Real; LANES]; 3],
+    /// Panel centre, world frame, m.
+    pub(crate) point: [[Real; LANES]; 3],
+}
+
+/// `v` rotated by the unit quaternion `q`: nalgebra's `q * v`, written out so that it runs in vector
+/// lanes, operation for operation (the same bits).
+#[inline(always)]
+fn rotate(q: &Quat, v: &Vec3) -> [Real; 3] {
+    let (w, i, j, k) = (q.w, q.i, q.j, q.k);
+    let t = [
+        (j * v[2] - k * v[1]) * 2.0,
+        (k * v[0] - i * v[2]) * 2.0,
+        (i * v[1] - j * v[0]) * 2.0,
+    ];
+    let c = [
+        j * t[2] - k * t[1],
+        k * t[0] - i * t[2],
+        i * t[1] - j * t[0],
+    ];
+    [
+        t[0] * w + c[0] + v[0],
+        t[1] * w + c[1] + v[1],
+        t[2] * w + c[2] + v[2],
+    ]
+}
+
+impl PanelLanes {
+    /// The lanes of `panels`, [`LANES`] at a time; unused lanes of the last batch are zeros.
+    pub(crate) fn build(panels: &[Panel]) -> Vec<Self> {
+        panels
+            .chunks(LANES)
+            .map(|batch| {
+                let mut l = Self::default();
+                for (k, p) in batch.iter().enumerate() {
+                    for d in 0..3 {
+                        l.normal[d][k] = p.frame.normal[d];
+                        l.forward[d][k] = p.frame.forward[d];
+                        l.span[d][k] = p.frame.span[d];
+                        l.position[d][k] = p.position[d];
+                        l.arm[d][k] = p.arm[d];
+                    }
+                    let a = &p.aero;
+                    l.area[k] = a.area;
+                    l.chord[k] = a.chord;
+                    l.spec[k] = a.model == aero::LiftModel::Spec;
+                    l.lift_slope[k] = a.lift_slope;
+                    l.zero_lift_aoa[k] = a.zero_lift_aoa;
+                    l.stall_low[k] = a.stall_low;
+                    l.stall_high[k] = a.stall_high;
+                    l.skin_friction[k] = a.skin_friction;
+                    l.induced[k] = p.constants.induced;
+                    l.post_stall_drag[k] = a.post_stall_drag;
+                    l.flap_fraction[k] = a.flap_fraction;
+                }
+                l
+            })
+            .collect()
+    }
+
+    /// The first `n` lanes' airflow v + ω × r (`v`, `w` in the body frame), limited by
+    /// [`guards::guard_airspeed`] and prepared as [`aero::PanelAirflow::new`] does, into `flow`, side by
+    /// side, with the same bits; the other lanes get none. False when some |v + ω × r|² overflowed,
+    /// which the guard measures another way: then `flow` is to be redone one panel at a time.
+    #[inline]
+    pub(crate) fn per_surface_flows(
+        &self,
+        n: usize,
+        v: &Vec3,
+        w: &Vec3,
+        rho: Real,
+        flow: &mut LaneFlow,
+    ) -> bool {
+        const MAX_SQ: Real = guards::MAX_AIRSPEED * guards::MAX_AIRSPEED;
+        const MIN_SQ: Real = aero::MIN_SURFACE_AIRSPEED * aero::MIN_SURFACE_AIRSPEED;
+        let [ax, ay, az] = &self.arm;
+        let mut measured = true;
+        for (k, ((ax, ay), az)) in ax.iter().zip(ay).zip(az).enumerate() {
+            // v + ω × r, component by component as nalgebra's cross product.
+            let f = [
+                v.x + (w.y * az - w.z * ay),
+                v.y + (w.z * ax - w.x * az),
+                v.z + (w.x * ay - w.y * ax),
+            ];
+            // guards::clamp_length.
+            let sq = f[0] * f[0] + f[1] * f[1] + f[2] * f[2];
+            let over = sq > MAX_SQ;
+            measured &= !over | sq.is_finite();
+            let scale = guards::MAX_AIRSPEED / math::sqrt(sq);
+            let g = [
+                if over { f[0] * scale } else { f[0] },
+                if over { f[1] * scale } else { f[1] },
+                if over { f[2] * scale } else { f[2] },
+            ];
+            // aero::PanelAirflow::new.
+            let speed_sq = g[0] * g[0] + g[1] * g[1] + g[2] * g[2];
+            let on = (speed_sq >= MIN_SQ) & (k < n);
+            let speed = math::sqrt(speed_sq);
+            let inv = 1.0 / speed;
+            for (lane, g) in flow.v.iter_mut().zip(g) {
+                lane[k] = if on { g * inv } else { 0.0 };
+            }
+            flow.q[k] = if on { 0.5 * rho * speed_sq } else { 0.0 };
+            flow.speed[k] = if on { speed } else { 0.0 };
+            flow.on[k] = on;
+        }
+        measured
+    }
+
+    /// The forces of `batch` (the panels these lanes were built from) in `flow` at deflections
+    /// `deltas`: the same numbers as [`aero::surface_force`] panel by panel, bit for bit.
+    #[inline]
+    pub(crate) fn evaluate(
+        &self,
+        batch: &[Panel],
+        flow: &LaneFlow,
+        deltas: &[Real; LANES],
+        frame: &TickFrame,
+    ) -> LaneOutput {
+        let lane = |a: &[[Real; LANES]; 3], k: usize| Vec3::new(a[0][k], a[1][k], a[2][k]);
+        // The angle of attack of every lane.
+        let mut vn = [0.0; LANES];
+        let mut vf = [0.0; LANES];
+        let mut alpha = [aero::Angle::default(); LANES];
+        let mut from_parts = [false; LANES];
+        for k in 0..LANES {
+            (vn[k], vf[k], alpha[k], from_parts[k]) = aero::flow_angle_parts(
+                &lane(&flow.v, k),
+                &lane(&self.normal, k),
+                &lane(&self.forward, k),
+            );
+        }
+        // The spec model in attached flow, in every lane (the lanes it does not hold for are redone
+        // below).
+        let mut o = LaneOutput::default();
+        let mut done = [false; LANES];
+        for k in 0..LANES {
+            let delta = math::clamp(deltas[k], -aero::MAX_DEFLECTION, aero::MAX_DEFLECTION);
+            let a_eff = aero::spec_effective_angle(alpha[k], delta * self.flap_fraction[k]);
+            let a = a_eff.rad;
+            let cl = aero::spec_linear_lift(self.lift_slope[k], self.zero_lift_aoa[k], a);
+            let cd = aero::spec_drag(
+                self.skin_friction[k],
+                self.induced[k],
+                self.post_stall_drag[k],
+                cl,
+                a_eff.sin,
+            );
+            // `&`, not `&&`: no branch in a vector lane.
+            let attached = (a >= self.stall_low[k]) & (a <= self.stall_high[k]);
+            done[k] = flow.on[k] & self.spec[k] & from_parts[k] & attached;
+            o.alpha[k] = if done[k] { alpha[k].rad } else { 0.0 };
+            o.cl[k] = if done[k] { cl } else { 0.0 };
+            o.cd[k] = if done[k] { cd } else { 0.0 };
+        }
+        // Everything else (Khan & Nahon, the stall), one panel at a time.
+        for (k, p) in batch.iter().enumerate() {
+            if flow.on[k] && !done[k] {
+                let a = if from_parts[k] {
+                    alpha[k]
+                } else {
+                    alpha[k].exact()
+                };
+                let c = aero::coefficients_with(&p.aero, &p.constants, a, deltas[k]);
+                (o.alpha[k], o.cl[k], o.cd[k], o.cm[k]) = (alpha[k].rad, c.cl, c.cd, c.cm);
+            }
+        }
+        // Forces, their rotation to the world, and the world points.
+        let m = &frame.matrix;
+        let (m0, m1, m2) = (m.row(0), m.row(1), m.row(2));
+        let (pos, q, dt) = (frame.position, &frame.rotation, frame.dt);
+        for k in 0..LANES {
+            let c = Coefficients {
+                cl: o.cl[k],
+                cd: o.cd[k],
+                cm: o.cm[k],
+            };
+            let qs = flow.q[k] * self.area[k];
+            let (f, t) = aero::panel_force(
+                &lane(&flow.v, k),
+                &lane(&self.normal, k),
+                &lane(&self.span, k),
+                (vn[k], vf[k]),
+                &c,
+                qs,
+                self.chord[k],
+            );
+            let fw = rotate(q, &f);
+            let on = flow.on[k];
+            let fw = [
+                if on { fw[0] } else { 0.0 },
+                if on { fw[1] } else { 0.0 },
+                if on { fw[2] } else { 0.0 },
+            ];
+            (o.force[0][k], o.force[1][k], o.force[2][k]) = (fw[0], fw[1], fw[2]);
+            (o.impulse[0][k], o.impulse[1][k], o.impulse[2][k]) =
+                (fw[0] * dt, fw[1] * dt, fw[2] * dt);
+            o.torque[0][k] = if on { t[0] } else { 0.0 };
+            o.torque[1][k] = if on { t[1] } else { 0.0 };
+            o.torque[2][k] = if on { t[2] } else { 0.0 };
+            let (x, y, z) = (
+                self.position[0][k],
+                self.position[1][k],
+                self.position[2][k],
+            );
+            o.point[0][k] = pos.x + (m0[0] * x + m0[1] * y + m0[2] * z);
+            o.point[1][k] = pos.y + (m1[0] * x + m1[1] * y + m1[2] * z);
+            o.point[2][k] = pos.z + (m2[0] * x + m2[1] * y + m2[2] * z);
+        }
+        o
+    }
+}
