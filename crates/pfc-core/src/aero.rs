@@ -71,7 +71,7 @@ pub enum LiftModel {
 
 /// The aerodynamic constants of one panel, in SI units, ready to evaluate.
 ///
-/// Built by [`crate::aircraft::AircraftDef::validate`] from a [`crate::aircraft::SurfaceDef`];
+/// Built by `AircraftDef::validate` (in the `aircraft` module) from a `SurfaceDef`;
 /// construct it yourself only to study one surface.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct AeroParams {

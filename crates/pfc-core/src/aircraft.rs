@@ -27,11 +27,13 @@ use alloc::string::ToString;
 use alloc::vec::Vec;
 use core::fmt;
 
-use crate::aero::{AeroParams, LiftModel, SurfaceFrame};
+use crate::aero::{AeroConstants, AeroParams, LiftModel, SurfaceFrame};
 use crate::atmosphere::Atmosphere;
 use crate::controls::{ControlAxis, FlapController, InputShaper};
 use crate::engine::{EngineDef, MAX_ENGINES};
 use crate::math::{self, Quat, Real, Vec3};
+pub use crate::panel::Panel;
+use crate::panel::PanelLanes;
 use crate::wind::WindParams;
 
 /// Most panels (after mirroring) one aircraft may have.
@@ -429,31 +431,6 @@ impl ColliderDef {
     }
 }
 
-/// One panel ready to fly: a surface, or the mirrored twin of one.
-#[derive(Clone, Debug, PartialEq)]
-pub struct Panel {
-    /// Index of the [`SurfaceDef`] it comes from.
-    pub surface: usize,
-    /// True for the reflected twin.
-    pub mirrored: bool,
-    /// Panel centre in the body frame, m.
-    pub position: Vec3,
-    /// Panel centre relative to the centre of mass, body frame, m.
-    pub arm: Vec3,
-    /// Orientation in the body frame.
-    pub frame: SurfaceFrame,
-    /// Aerodynamic constants.
-    pub aero: AeroParams,
-    /// What drives the deflection.
-    pub axis: ControlAxis,
-    /// Half the chord along the forward direction, body frame, m (for the debug extent).
-    pub half_chord: Vec3,
-    /// Half the span along the span direction, body frame, m (for the debug extent).
-    pub half_span: Vec3,
-    /// The constants of `aero`'s lift model, computed once here rather than every tick.
-    pub(crate) constants: crate::aero::AeroConstants,
-}
-
 /// A validated aircraft: the definition plus everything precomputed for the tick.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Aircraft {
@@ -462,7 +439,7 @@ pub struct Aircraft {
     engine_mounts: Vec<Vec3>,
     center_of_mass: Vec3,
     max_deflection: Real,
-    lanes: Vec<crate::lanes::PanelLanes>,
+    lanes: Vec<PanelLanes>,
 }
 
 impl Aircraft {
@@ -486,9 +463,9 @@ impl Aircraft {
     pub fn max_deflection(&self) -> Real {
         self.max_deflection
     }
-    /// The panels' geometry in the tick's vector lanes, one entry per [`crate::lanes::LANES`]
+    /// The panels' geometry in the tick's vector lanes, one entry per `LANES`
     /// panels.
-    pub(crate) fn panel_lanes(&self) -> &[crate::lanes::PanelLanes] {
+    pub(crate) fn panel_lanes(&self) -> &[PanelLanes] {
         &self.lanes
     }
     /// Number of engines.
@@ -655,7 +632,7 @@ impl AircraftDef {
                     axis: sd.control_axis,
                     half_chord: frame.forward * (0.5 * sd.chord),
                     half_span: frame.span * (0.5 * sd.span),
-                    constants: crate::aero::AeroConstants::new(&aero),
+                    constants: AeroConstants::new(&aero),
                 });
             }
         }
@@ -679,7 +656,7 @@ impl AircraftDef {
         };
         Ok(Aircraft {
             def: self.clone(),
-            lanes: crate::lanes::PanelLanes::build(&panels),
+            lanes: PanelLanes::build(&panels),
             panels,
             engine_mounts,
             center_of_mass: com,

@@ -6,18 +6,13 @@
 //! attached flow runs in the lanes too). Every number is the one [`crate::aero::surface_force`]
 //! gives panel by panel, bit for bit (`tests/tick.rs` checks).
 
-use alloc::vec::Vec;
-
 use crate::aero::{self, Coefficients};
-use crate::aircraft::Panel;
 use crate::guards;
 use crate::math::{self, Quat, Real, Vec3};
+use crate::panel::{LANES, Panel, PanelLanes};
 
 /// A 3×3 matrix of [`Real`]: the body-to-world rotation of one tick.
 pub(crate) type Mat3 = nalgebra::Matrix3<Real>;
-
-/// Panels the tick evaluates side by side: two rows of four `f32` vector lanes.
-pub(crate) const LANES: usize = 8;
 
 /// What the tick's panel lanes need of the body this tick.
 pub(crate) struct TickFrame {
@@ -29,32 +24,6 @@ pub(crate) struct TickFrame {
     pub(crate) position: Vec3,
     /// Tick length, s.
     pub(crate) dt: Real,
-}
-
-/// Up to [`LANES`] panels' geometry, component by component (a structure of arrays), built once by
-/// validation so that the tick runs the panels' shared arithmetic in vector registers: the flow's
-/// angle of attack, the forces and their rotation to the world, and the world points. Only the lift
-/// models, which branch, run one panel at a time.
-#[derive(Clone, Debug, Default, PartialEq)]
-pub(crate) struct PanelLanes {
-    normal: [[Real; LANES]; 3],
-    forward: [[Real; LANES]; 3],
-    span: [[Real; LANES]; 3],
-    position: [[Real; LANES]; 3],
-    arm: [[Real; LANES]; 3],
-    area: [Real; LANES],
-    chord: [Real; LANES],
-    /// The lane's panel uses the spec model, whose attached flow the lanes evaluate themselves.
-    spec: [bool; LANES],
-    /// The spec model's constants: a, α0, αs−, αs+, Cf, 1/(π·AR·e), k and E.
-    lift_slope: [Real; LANES],
-    zero_lift_aoa: [Real; LANES],
-    stall_low: [Real; LANES],
-    stall_high: [Real; LANES],
-    skin_friction: [Real; LANES],
-    induced: [Real; LANES],
-    post_stall_drag: [Real; LANES],
-    flap_fraction: [Real; LANES],
 }
 
 /// Each lane's airflow ([`aero::PanelAirflow`], component by component).
@@ -121,38 +90,6 @@ fn rotate(q: &Quat, v: &Vec3) -> [Real; 3] {
 }
 
 impl PanelLanes {
-    /// The lanes of `panels`, [`LANES`] at a time; unused lanes of the last batch are zeros.
-    pub(crate) fn build(panels: &[Panel]) -> Vec<Self> {
-        panels
-            .chunks(LANES)
-            .map(|batch| {
-                let mut l = Self::default();
-                for (k, p) in batch.iter().enumerate() {
-                    for d in 0..3 {
-                        l.normal[d][k] = p.frame.normal[d];
-                        l.forward[d][k] = p.frame.forward[d];
-                        l.span[d][k] = p.frame.span[d];
-                        l.position[d][k] = p.position[d];
-                        l.arm[d][k] = p.arm[d];
-                    }
-                    let a = &p.aero;
-                    l.area[k] = a.area;
-                    l.chord[k] = a.chord;
-                    l.spec[k] = a.model == aero::LiftModel::Spec;
-                    l.lift_slope[k] = a.lift_slope;
-                    l.zero_lift_aoa[k] = a.zero_lift_aoa;
-                    l.stall_low[k] = a.stall_low;
-                    l.stall_high[k] = a.stall_high;
-                    l.skin_friction[k] = a.skin_friction;
-                    l.induced[k] = p.constants.induced;
-                    l.post_stall_drag[k] = a.post_stall_drag;
-                    l.flap_fraction[k] = a.flap_fraction;
-                }
-                l
-            })
-            .collect()
-    }
-
     /// The first `n` lanes' airflow v + ω × r (`v`, `w` in the body frame), limited by
     /// [`guards::guard_airspeed`] and prepared as [`aero::PanelAirflow::new`] does, into `flow`, side by
     /// side, with the same bits; the other lanes get none. False when some |v + ω × r|² overflowed,

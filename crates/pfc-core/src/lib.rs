@@ -100,6 +100,7 @@ pub mod guards;
 mod lanes;
 pub mod math;
 pub mod model;
+mod panel;
 pub mod signals;
 pub mod wind;
 

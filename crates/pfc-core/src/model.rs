@@ -46,8 +46,9 @@ use crate::controls::{self, ControlInputs};
 use crate::damping;
 use crate::engine::{self, EngineCommand, EngineState};
 use crate::guards::{self, GuardReport};
-use crate::lanes::{LANES, LaneFlow, Mat3, TickFrame};
+use crate::lanes::{LaneFlow, Mat3, TickFrame};
 use crate::math::{self, Quat, Real, Vec3};
+use crate::panel::LANES;
 use crate::signals::{Signals, safe_num};
 use crate::wind::{WeatherSource, WindState};
 
