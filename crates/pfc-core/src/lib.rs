@@ -73,9 +73,9 @@
 //!
 //! ## Pipeline order
 //!
-//! [`model::step`] runs, every tick: guards → controls → density and AGL → wind and airspeed →
-//! surfaces → fuselage drag → engines → angular damping → signals. The [`model`] module documents each
-//! stage (and which ones the code evaluates early because nothing before them feeds them).
+//! [`model::step`] runs, every tick: guards → controls → engines → density and AGL → wind and
+//! airspeed → airflow and surfaces → fuselage drag → angular damping → signals. The [`model`] module
+//! documents each stage.
 //!
 //! ## Frames and units
 //!

@@ -2,23 +2,25 @@
 //!
 //! # Pipeline order
 //!
-//! [`step`] runs these stages, in this order, every tick:
+//! [`step`] runs these stages, in this order, every tick, one private function each:
 //!
 //! 1. **Guards** ([`crate::guards`]): a NaN or absurd state resets the velocities and ends the tick;
 //!    a teleport spike is clamped to 600 m/s and 40 rad/s.
 //! 2. **Controls** ([`crate::controls`]): inputs clamped, optionally slew-limited, flap ramp.
-//! 3. **Environment**: smoothed AGL, air density ([`crate::atmosphere`]).
-//! 4. **Wind** ([`crate::wind`]): the steady wind (read at 2 Hz) plus gusts; airspeed = ground
+//! 3. **Engines** ([`crate::engine`]): RPM, then thrust along the nose at each mount.
+//! 4. **Environment**: smoothed AGL, air density ([`crate::atmosphere`]).
+//! 5. **Wind** ([`crate::wind`]): the steady wind (read at 2 Hz) plus gusts; airspeed = ground
 //!    velocity − wind, clamped to 400 m/s for the aerodynamics.
-//! 5. **Surfaces** ([`crate::aero`]), when the airspeed exceeds [`MIN_AERO_AIRSPEED`]: each panel's
-//!    force as an impulse `F·dt` at its world position, plus the Khan & Nahon pitching moments.
-//! 6. **Fuselage drag** ([`crate::damping::fuselage_drag`]) at the centre of mass.
-//! 7. **Engines** ([`crate::engine`]): RPM, then thrust along the nose at each mount.
+//! 6. **Airflow and surfaces** ([`crate::aero`]), when the airspeed exceeds [`MIN_AERO_AIRSPEED`]:
+//!    each panel's airflow, its force as an impulse `F·dt` at its world position, plus the Khan &
+//!    Nahon pitching moments.
+//! 7. **Fuselage drag** ([`crate::damping::fuselage_drag`]) at the centre of mass.
 //! 8. **Angular damping** ([`crate::damping`]): the multiplier for the angular velocity.
 //! 9. **Signals** ([`crate::signals`]): computed from this tick's state and sanitized.
 //!
-//! The engines depend only on the controls, so the code evaluates them right after stage 2, while the
-//! wind is still being assembled; that changes no number, only how busy the processor stays.
+//! The engines depend only on the controls, so they run right after them, while nothing else is
+//! pending; the wind, the surfaces and the drag do not depend on the engines, so this order gives
+//! the same numbers as running them after the fuselage drag.
 //!
 //! # Cost
 //!
@@ -41,7 +43,7 @@
 use alloc::vec::Vec;
 
 use crate::aero;
-use crate::aircraft::{Aircraft, AirflowMode};
+use crate::aircraft::{Aircraft, AircraftDef, AirflowMode};
 use crate::controls::{self, ControlInputs};
 use crate::damping;
 use crate::engine::{self, EngineCommand, EngineState};
@@ -338,7 +340,62 @@ pub fn step(
     out: &mut Output,
 ) {
     let def = aircraft.def();
-    // 1. Guards.
+    let Some(tick) = guard(state, body, dt, out) else {
+        return;
+    };
+    let (applied, flap_rad) = shape_controls(def, state, &inputs.controls, tick.dt);
+    let mean_rpm = run_engines(aircraft, state, inputs, &applied, &tick, out);
+    let (agl, raw_agl, rho) = environment(def, state, env.agl, &tick, out);
+    let air = wind_and_airspeed(def, state, env.weather, raw_agl, &tick, out);
+    let (total, torque_body) = surfaces(aircraft, &applied, flap_rad, &tick, &air, rho, out);
+    fuselage_drag(aircraft, &tick, &air, rho, total, torque_body, out);
+    angular_damping(def, &tick, air.speed, out);
+    update_signals(
+        aircraft,
+        state,
+        &tick.position,
+        tick.rotation.matrix(),
+        tick.v,
+        air.body,
+        air.speed,
+        agl,
+        mean_rpm,
+        tick.dt,
+    );
+}
+
+/// The guarded body of one tick that runs.
+struct Tick {
+    /// Guarded linear velocity of the centre of mass, world, m/s.
+    v: Vec3,
+    /// Guarded angular velocity, world, rad/s.
+    w: Vec3,
+    /// Renormalized orientation, body to world.
+    q: Quat,
+    /// The same as a rotation matrix: half the arithmetic of a quaternion rotation, for the points,
+    /// the engine axis and the attitude signals.
+    rotation: nalgebra::Rotation3<Real>,
+    /// World position of the body origin, m.
+    position: Vec3,
+    /// Tick length, s (0 for a NaN or negative `dt`).
+    dt: Real,
+}
+
+/// The airspeed of one tick.
+struct Air {
+    /// Velocity relative to the air, clamped, world, m/s.
+    world: Vec3,
+    /// The same in the body frame, m/s.
+    body: Vec3,
+    /// Its length, m/s.
+    speed: Real,
+    /// World to body.
+    q_inv: Quat,
+}
+
+/// Stage 1, guards ([`guards::guard_body_oriented`]). `None` when a NaN or absurd state reset the
+/// velocities: the tick ends there with no force.
+fn guard(state: &mut State, body: &BodyState, dt: Real, out: &mut Output) -> Option<Tick> {
     let (v, w, orientation, guard) = guards::guard_body_oriented(
         &body.position,
         &body.orientation,
@@ -353,41 +410,64 @@ pub fn step(
         out.damping_multiplier = 1.0;
         out.ran = false;
         state.prev_velocity = None;
-        return;
+        return None;
     };
     out.ran = true;
     out.orientation = q;
     let dt = if dt.is_finite() && dt > 0.0 { dt } else { 0.0 };
     state.time += dt;
-    let pos = body.position;
-    // Body to world as a matrix: half the arithmetic of a quaternion rotation, for the points, the
-    // engine axis and the attitude signals.
-    let rot = q.to_rotation_matrix();
+    Some(Tick {
+        v,
+        w,
+        q,
+        rotation: q.to_rotation_matrix(),
+        position: body.position,
+        dt,
+    })
+}
 
-    // 2. Controls.
-    let command = inputs.controls.clamped();
+/// Stage 2, controls: clamp, shape and ramp the flaps. Returns the applied inputs and the flap
+/// angle, rad.
+fn shape_controls(
+    def: &AircraftDef,
+    state: &mut State,
+    controls: &ControlInputs,
+    dt: Real,
+) -> (ControlInputs, Real) {
+    let command = controls.clamped();
     state.applied = def.input_shaper.step(&state.applied, &command, dt);
     state.flap_angle_deg = def
         .flaps
         .step(state.flap_angle_deg, state.applied.flaps, dt);
-    let flap_rad = math::rad(state.flap_angle_deg);
-    let applied = state.applied;
+    (state.applied, math::rad(state.flap_angle_deg))
+}
 
-    // 7. Engines.
+/// Stage 3, engines: RPM, then thrust along the nose at each mount. Returns the mean RPM.
+fn run_engines(
+    aircraft: &Aircraft,
+    state: &mut State,
+    inputs: &Inputs,
+    applied: &ControlInputs,
+    tick: &Tick,
+    out: &mut Output,
+) -> Real {
+    let def = aircraft.def();
     let cmd = EngineCommand {
         throttle: applied.throttle,
         hull_health: inputs.hull_health,
         destroyed: inputs.destroyed,
         failed: inputs.failed_engines,
     };
-    let tick = engine::step_engines(
+    let dt = tick.dt;
+    let engines = engine::step_engines(
         &def.engine,
         &mut state.engines,
         &cmd,
         dt,
         &mut out.engine_thrust,
     );
-    out.thrust = tick.thrust;
+    out.thrust = engines.thrust;
+    let rot = &tick.rotation;
     let nose = -rot.matrix().column(2);
     let engine_slots = out.impulses[aircraft.panels().len() + 1..].iter_mut();
     for ((mount, t), slot) in aircraft
@@ -398,51 +478,90 @@ pub fn step(
     {
         *slot = Impulse {
             impulse: nose * (*t * dt),
-            point: pos + rot * mount,
+            point: tick.position + rot * mount,
         };
     }
+    engines.mean_rpm
+}
 
-    // 3. Environment.
-    let raw_agl = if env.agl.is_finite() { env.agl } else { pos.y };
+/// Stage 4, environment: the smoothed AGL and the air density. Returns the smoothed AGL, the raw AGL
+/// (m) and the density (kg/m³).
+fn environment(
+    def: &AircraftDef,
+    state: &mut State,
+    env_agl: Real,
+    tick: &Tick,
+    out: &mut Output,
+) -> (Real, Real, Real) {
+    let pos = tick.position;
+    let raw_agl = if env_agl.is_finite() { env_agl } else { pos.y };
     let agl = match state.agl_smoothed {
         None => raw_agl,
         Some(prev) => {
-            let a = math::clamp(dt / def.alt_agl_smoothing_tau, 0.0, 1.0);
+            let a = math::clamp(tick.dt / def.alt_agl_smoothing_tau, 0.0, 1.0);
             prev + a * (raw_agl - prev)
         }
     };
     state.agl_smoothed = Some(agl);
     let rho = def.atmosphere.density(pos.y);
     out.density = rho;
+    (agl, raw_agl, rho)
+}
 
-    // 4. Wind and airspeed.
+/// Stage 5, wind and airspeed: the wind at the aircraft, and airspeed = ground velocity − wind,
+/// clamped for the aerodynamics.
+fn wind_and_airspeed(
+    def: &AircraftDef,
+    state: &mut State,
+    weather: &mut dyn WeatherSource,
+    raw_agl: Real,
+    tick: &Tick,
+    out: &mut Output,
+) -> Air {
     let wind = state
         .wind
-        .step(&def.wind, env.weather, pos, raw_agl, state.time, dt);
+        .step(&def.wind, weather, tick.position, raw_agl, state.time, tick.dt);
     out.wind = wind;
-    let (v_air, clamped) = guards::guard_airspeed(v - wind);
+    let (v_air, clamped) = guards::guard_airspeed(tick.v - wind);
     out.guard.airspeed_clamped = clamped;
     out.airspeed = v_air;
-    let airspeed = v_air.norm();
-    let q_inv = q.inverse();
-    let v_air_body = q_inv * v_air;
-    let com_world = pos + rot * aircraft.center_of_mass();
+    let q_inv = tick.q.inverse();
+    Air {
+        world: v_air,
+        body: q_inv * v_air,
+        speed: v_air.norm(),
+        q_inv,
+    }
+}
 
-    // 5. Surfaces, and 6. fuselage drag.
-    let aero_on = airspeed > MIN_AERO_AIRSPEED;
+/// Stage 6, airflow and surfaces: each panel's airflow, its force as an impulse `F·dt` at its world
+/// position, and its debug data. Returns the sum of the forces (world, N) and of the Khan & Nahon
+/// couples (body, N·m).
+fn surfaces(
+    aircraft: &Aircraft,
+    applied: &ControlInputs,
+    flap_rad: Real,
+    tick: &Tick,
+    air: &Air,
+    rho: Real,
+    out: &mut Output,
+) -> (Vec3, Vec3) {
+    let def = aircraft.def();
+    let aero_on = air.speed > MIN_AERO_AIRSPEED;
+    let v_air_body = air.body;
     // With centre-of-mass airflow every panel sees the same air: prepare it once.
     let shared = aero::PanelAirflow::new(v_air_body, rho);
     let per_surface = def.airflow == AirflowMode::PerSurface;
     let w_body = if per_surface {
-        q_inv * w
+        air.q_inv * tick.w
     } else {
         Vec3::zeros()
     };
     let frame = TickFrame {
-        rotation: q,
-        matrix: *rot.matrix(),
-        position: pos,
-        dt,
+        rotation: tick.q,
+        matrix: *tick.rotation.matrix(),
+        position: tick.position,
+        dt: tick.dt,
     };
     // Every lane starts with the shared airflow (none below MIN_AERO_AIRSPEED); with per-surface
     // airflow each batch fills in its own.
@@ -465,7 +584,7 @@ pub fn step(
         for (k, p) in batch.iter().enumerate() {
             deltas[k] = controls::deflection(
                 p.axis,
-                &applied,
+                applied,
                 aircraft.max_deflection(),
                 flap_rad,
                 p.mirrored,
@@ -509,44 +628,50 @@ pub fn step(
             };
         }
     }
-    let drag = if aero_on {
-        damping::fuselage_drag(v_air, def.fuselage_drag_area, rho)
+    (total, torque_body)
+}
+
+/// Stage 7, fuselage drag ([`damping::fuselage_drag`]) at the centre of mass; then the tick's total
+/// aerodynamic force and couple.
+fn fuselage_drag(
+    aircraft: &Aircraft,
+    tick: &Tick,
+    air: &Air,
+    rho: Real,
+    mut total: Vec3,
+    torque_body: Vec3,
+    out: &mut Output,
+) {
+    let def = aircraft.def();
+    let dt = tick.dt;
+    let com_world = tick.position + tick.rotation * aircraft.center_of_mass();
+    let drag = if air.speed > MIN_AERO_AIRSPEED {
+        damping::fuselage_drag(air.world, def.fuselage_drag_area, rho)
     } else {
         Vec3::zeros()
     };
     total += drag;
-    out.impulses[n_panels] = Impulse {
+    out.impulses[aircraft.panels().len()] = Impulse {
         impulse: drag * dt,
         point: com_world,
     };
     // Only Khan & Nahon panels make a couple; rotating a zero vector gives zero.
     out.torque_impulse = if torque_body != Vec3::zeros() {
-        (q * torque_body) * dt
+        (tick.q * torque_body) * dt
     } else {
         Vec3::zeros()
     };
     out.aero_force = total;
-
-    // 8. Angular damping.
-    let k = damping::angular_damping_multiplier(def.angular_damping, airspeed, dt);
-    out.damping_multiplier = k;
-    out.angular_velocity = w * k;
-
-    // 9. Signals.
-    update_signals(
-        aircraft,
-        state,
-        &pos,
-        rot.matrix(),
-        v,
-        v_air_body,
-        airspeed,
-        agl,
-        tick.mean_rpm,
-        dt,
-    );
 }
 
+/// Stage 8, angular damping: the multiplier for the angular velocity.
+fn angular_damping(def: &AircraftDef, tick: &Tick, airspeed: Real, out: &mut Output) {
+    let k = damping::angular_damping_multiplier(def.angular_damping, airspeed, tick.dt);
+    out.damping_multiplier = k;
+    out.angular_velocity = tick.w * k;
+}
+
+/// Stage 9, signals: computed from this tick's state and sanitized.
 #[allow(clippy::too_many_arguments)]
 fn update_signals(
     aircraft: &Aircraft,
