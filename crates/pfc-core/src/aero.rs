@@ -257,6 +257,20 @@ pub(crate) fn coefficients_with(
     alpha: Angle,
     delta: Real,
 ) -> Coefficients {
+    coefficients_and_stall(p, k, alpha, delta).0
+}
+
+/// [`coefficients_with`], and whether the panel is stalled: for the spec model α_eff = α + δ·E
+/// outside [αs−, αs+] (docs/model.md §2.1), for Khan & Nahon α outside its flap-shifted stall
+/// angles [αs−', αs+'] (docs/model.md §2.2). The lift model itself decides, so the flag and the
+/// coefficients always agree.
+#[inline]
+pub(crate) fn coefficients_and_stall(
+    p: &AeroParams,
+    k: &AeroConstants,
+    alpha: Angle,
+    delta: Real,
+) -> (Coefficients, bool) {
     let delta = math::clamp(delta, -MAX_DEFLECTION, MAX_DEFLECTION);
     match p.model {
         LiftModel::Spec => spec_coefficients(p, k, alpha, delta),
@@ -267,10 +281,16 @@ pub(crate) fn coefficients_with(
 /// docs/model.md §2.1, steps 4 to 6. The sine and cosine of α_eff = α + δ·E come from those of α and of
 /// δ·E (|δ·E| ≤ 45°, where [`math::sin_cos_reduced`] needs no argument reduction) by angle addition.
 #[inline]
-fn spec_coefficients(p: &AeroParams, k: &AeroConstants, alpha: Angle, delta: Real) -> Coefficients {
+fn spec_coefficients(
+    p: &AeroParams,
+    k: &AeroConstants,
+    alpha: Angle,
+    delta: Real,
+) -> (Coefficients, bool) {
     let a_eff = spec_effective_angle(alpha, delta * p.flap_fraction);
     let a = a_eff.rad;
-    let cl = if a >= p.stall_low && a <= p.stall_high {
+    let attached = a >= p.stall_low && a <= p.stall_high;
+    let cl = if attached {
         spec_linear_lift(p.lift_slope, p.zero_lift_aoa, a)
     } else {
         let stall = if a > p.stall_high {
@@ -289,11 +309,12 @@ fn spec_coefficients(p: &AeroParams, k: &AeroConstants, alpha: Angle, delta: Rea
             b * cl_stall + (1.0 - b) * flat
         }
     };
-    Coefficients {
+    let c = Coefficients {
         cl,
         cd: spec_drag(p.skin_friction, k.induced, p.post_stall_drag, cl, a_eff.sin),
         cm: 0.0,
-    }
+    };
+    (c, !attached)
 }
 
 /// The spec model's α_eff = α + `flap` (δ·E, |δ·E| ≤ 45°) with its sine and cosine.
@@ -477,14 +498,14 @@ fn khan_nahon_coefficients(
     k: &AeroConstants,
     alpha: Real,
     delta: Real,
-) -> Coefficients {
+) -> (Coefficients, bool) {
     let s = kn_setup(p, k, delta);
     // Inclusive bounds: at exactly the stall angle the attached model holds, and the blend below
     // starts from the same value, so there is no jump there.
     if alpha >= s.stall_low && alpha <= s.stall_high {
-        return kn_low(p, k, &s, alpha);
+        return (kn_low(p, k, &s, alpha), false);
     }
-    kn_beyond_stall(p, k, &s, alpha)
+    (kn_beyond_stall(p, k, &s, alpha), true)
 }
 
 /// [`khan_nahon_coefficients`] outside the attached range: the transition blends, then the stall.
@@ -544,6 +565,10 @@ pub struct SurfaceForce {
     pub coefficients: Coefficients,
     /// Dynamic pressure q, Pa.
     pub dynamic_pressure: Real,
+    /// The lift model says the panel is stalled: for the spec model α_eff = α + δ·E outside
+    /// [αs−, αs+], for Khan & Nahon α outside its flap-shifted stall angles [αs−', αs+']. False
+    /// when the panel makes no force.
+    pub stalled: bool,
 }
 
 /// The force and moment of one panel.
@@ -639,7 +664,7 @@ pub(crate) fn surface_force_at(
 ) -> SurfaceForce {
     let v = flow.direction;
     let (vn, vf, alpha) = flow_angle(&v, &frame.normal, &frame.forward);
-    let coefficients = coefficients_with(p, k, alpha, delta);
+    let (coefficients, stalled) = coefficients_and_stall(p, k, alpha, delta);
     let q = flow.dynamic_pressure;
     let qs = q * p.area;
     let (force, torque) = panel_force(
@@ -657,6 +682,7 @@ pub(crate) fn surface_force_at(
         alpha: alpha.rad,
         coefficients,
         dynamic_pressure: q,
+        stalled,
     }
 }
 

@@ -57,6 +57,8 @@ pub(crate) struct LaneOutput {
     pub(crate) cl: [Real; LANES],
     pub(crate) cd: [Real; LANES],
     pub(crate) cm: [Real; LANES],
+    /// The lift model says the lane's panel is stalled ([`aero::SurfaceForce::stalled`]).
+    pub(crate) stalled: [bool; LANES],
     /// Force, world frame, N.
     pub(crate) force: [[Real; LANES]; 3],
     /// Force times dt, N·s.
@@ -193,8 +195,10 @@ impl PanelLanes {
                 } else {
                     alpha[k].exact()
                 };
-                let c = aero::coefficients_with(&p.aero, &p.constants, a, deltas[k]);
+                let (c, stalled) =
+                    aero::coefficients_and_stall(&p.aero, &p.constants, a, deltas[k]);
                 (o.alpha[k], o.cl[k], o.cd[k], o.cm[k]) = (alpha[k].rad, c.cl, c.cd, c.cm);
+                o.stalled[k] = stalled;
             }
         }
         // Forces, their rotation to the world, and the world points.

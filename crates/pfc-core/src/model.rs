@@ -150,6 +150,11 @@ pub struct SurfaceDebug {
     pub force: Vec3,
     /// Panel centre, world frame, m.
     pub point: Vec3,
+    /// The panel's lift model says it is stalled this tick: for the spec model the effective angle
+    /// α_eff = α + δ·E outside [αs−, αs+] (docs/model.md §2.1), for Khan & Nahon α outside its
+    /// flap-shifted stall angles [αs−', αs+'] (docs/model.md §2.2). False when the panel makes no
+    /// force (below [`MIN_AERO_AIRSPEED`]).
+    pub stalled: bool,
 }
 
 /// The per-aircraft state the model carries between ticks.
@@ -625,6 +630,7 @@ fn surfaces(
                 airspeed: shared_lanes.speed[k],
                 force,
                 point,
+                stalled: o.stalled[k],
             };
         }
     }

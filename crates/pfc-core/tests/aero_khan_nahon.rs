@@ -246,3 +246,40 @@ fn drag_never_negative_and_odd_lift_over_the_full_circle() {
         coefficients(&flapped, rad(3.0), rad(45.0))
     );
 }
+
+#[test]
+fn stalled_flag_uses_the_flap_shifted_stall_angle() {
+    // E = 0.3, δ = +10°: τ = 1 − (θ − sin θ)/π with θ = acos(−0.4) = 1.98231, sin θ = 0.91652,
+    // so τ = 0.66075; η = 0.8 (δ ≤ 10°); f = 1 − 0.5·(0.3 − 0.1)/0.3 = 2/3. The stall angles move by
+    // −(1 − f)·τ·η·δ = −(1/3)·0.66075·0.8·10° = −1.762°: αs+' = 15° − 1.762° = 13.238°.
+    let shift_deg = (1.0 / 3.0) * 0.660_75 * 0.8 * 10.0;
+    assert_close(shift_deg, 1.762, 1e-3, "stall shift, deg");
+    let p = AeroParams {
+        flap_fraction: 0.3,
+        ..kn(8.0 / 4.5)
+    };
+    let at = |deg: Real, delta_deg: Real| {
+        let flow = flow_at(rad(deg), 50.0);
+        surface_force(&p, &SurfaceFrame::identity(), flow, rad(delta_deg), 1.225).stalled
+    };
+    // 14° lies between the flapped stall angle (13.24°) and the unflapped one (15°).
+    assert!(!at(14.0, 0.0), "no flap: 14° < 15°, attached");
+    assert!(at(14.0, 10.0), "flap 10°: 14° > 13.24°, stalled");
+    assert!(!at(13.0, 10.0), "flap 10°: 13° < 13.24°, attached");
+    assert!(at(16.0, 0.0), "no flap: 16° > 15°, stalled");
+
+    // The same in the tick's lanes: an elevator of E = 0.3, deflected +10° by pitch input −10/25.
+    let tail = pfc_core::aircraft::SurfaceDef {
+        chord: 1.5,
+        span: 5.0,
+        lift_model: LiftModel::KhanNahon,
+        control_axis: pfc_core::controls::ControlAxis::Elevator,
+        mirror: false,
+        flap_fraction: 0.3,
+        stall_angle_high_deg: 15.0,
+        stall_angle_low_deg: -15.0,
+        ..Default::default()
+    };
+    assert!(!common::stalled_in_tick(tail.clone(), 14.0, 0.0), "tick, no flap");
+    assert!(common::stalled_in_tick(tail, 14.0, -0.4), "tick, flap 10°");
+}

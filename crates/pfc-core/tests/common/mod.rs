@@ -138,3 +138,40 @@ pub fn level_body(speed: Real, alpha: Real) -> BodyState {
         ..Default::default()
     }
 }
+
+/// Whether one tick flags the single panel of `surface` as stalled (`SurfaceDebug::stalled`), with
+/// the body pitched up by `alpha_deg` while it flies level at 50 m/s (so the panel's angle of attack
+/// is `alpha_deg` plus its incidence) and the pitch input `pitch` (the elevator deflects
+/// `-pitch · 25°`).
+pub fn stalled_in_tick(surface: SurfaceDef, alpha_deg: Real, pitch: Real) -> bool {
+    let def = AircraftDef {
+        surfaces: vec![surface],
+        ..Default::default()
+    };
+    let aircraft = def.validate().unwrap();
+    let (mut state, mut out) = (State::new(&aircraft), Output::new(&aircraft));
+    let body = BodyState {
+        position: Vec3::new(0.0, 1000.0, 0.0),
+        orientation: pfc_core::math::Quat::from_axis_angle(
+            &Vec3::x_axis(),
+            alpha_deg.to_radians(),
+        ),
+        linear_velocity: Vec3::new(0.0, 0.0, -50.0),
+        angular_velocity: Vec3::zeros(),
+    };
+    let inputs = Inputs {
+        controls: pfc_core::controls::ControlInputs {
+            pitch,
+            ..Default::default()
+        },
+        ..Default::default()
+    };
+    let mut calm = ConstantWind::calm();
+    let mut env = Environment {
+        weather: &mut calm,
+        agl: 1000.0,
+    };
+    step(&aircraft, &mut state, &body, &inputs, &mut env, 1.0 / 120.0, &mut out);
+    assert_eq!(out.surfaces.len(), 1);
+    out.surfaces[0].stalled
+}
