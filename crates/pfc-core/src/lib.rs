@@ -69,6 +69,8 @@
 //! | [`signals`] | instrument signals, SafeNum, wire encoding |
 //! | [`aircraft`] | the definition, its defaults and validation |
 //! | [`model`] | the tick |
+//! | [`frames`] | the attitude convention: heading, pitch, bank to an orientation |
+//! | [`trim`] | steady level flight: elevator, throttle and pitch attitude |
 //! | [`math`] | `Real`, vectors and the math shim |
 //!
 //! ## Pipeline order
@@ -96,12 +98,14 @@ pub mod atmosphere;
 pub mod controls;
 pub mod damping;
 pub mod engine;
+pub mod frames;
 pub mod guards;
 mod lanes;
 pub mod math;
 pub mod model;
 mod panel;
 pub mod signals;
+pub mod trim;
 pub mod wind;
 
 /// The names most programs need.

@@ -6,6 +6,7 @@ use std::path::PathBuf;
 use pfc_core::aircraft::DefinitionError;
 use pfc_core::math::Real;
 use pfc_core::signals::SignalError;
+use pfc_core::trim::TrimError;
 
 use crate::world::AircraftId;
 
@@ -85,5 +86,14 @@ impl std::error::Error for Error {
 impl From<SignalError> for Error {
     fn from(e: SignalError) -> Self {
         Error::Signal(e)
+    }
+}
+
+impl From<TrimError> for Error {
+    fn from(e: TrimError) -> Self {
+        Error::Trim {
+            airspeed_ms: e.airspeed_ms,
+            reason: e.reason,
+        }
     }
 }
