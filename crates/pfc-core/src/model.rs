@@ -203,6 +203,55 @@ impl State {
         s.wind.gust_seed = gust_seed;
         s
     }
+
+    /// Forget the smoothed AGL and gLoad and the previous velocity, so that a teleport does not
+    /// show up as a spike in the signals: the next tick starts the smoothing afresh (AGL from its
+    /// raw value, gLoad from 1 g, no acceleration measured).
+    pub fn restart_smoothing(&mut self) {
+        self.agl_smoothed = None;
+        self.prev_velocity = None;
+        self.g_load = 1.0;
+    }
+
+    /// Run every engine at `rpm` rev/min, as a governed engine holds it.
+    pub fn set_engine_rpm(&mut self, rpm: Real) {
+        for e in self.engines.iter_mut() {
+            e.rpm = rpm;
+        }
+    }
+
+    /// Settle the engines and the controls of a trimmed start: every engine at `rpm` rev/min, the
+    /// shaped inputs already at `controls` (no slew from rest) and the flaps at `flap_angle_deg`.
+    pub fn settle_trimmed(&mut self, rpm: Real, controls: ControlInputs, flap_angle_deg: Real) {
+        self.set_engine_rpm(rpm);
+        self.applied = controls;
+        self.flap_angle_deg = flap_angle_deg;
+    }
+}
+
+/// Recompute `state`'s signals for the body state `body` (after a teleport or a trim) without
+/// advancing anything else: a copy of the state runs one tick of `dt` s with the weather source
+/// frozen (the last steady wind sampled; calm if none was), at height above ground `agl` m, and
+/// only its [`Signals`] are kept. The engines, the wind and gust clocks, the smoothing and the time
+/// of `state` are untouched.
+pub fn refresh_signals(
+    aircraft: &Aircraft,
+    state: &mut State,
+    body: &BodyState,
+    inputs: &Inputs,
+    agl: Real,
+    dt: Real,
+) {
+    let mut copy = state.clone();
+    copy.wind.freeze_source();
+    let mut out = Output::new(aircraft);
+    let mut calm = crate::wind::ConstantWind::calm();
+    let mut env = Environment {
+        weather: &mut calm,
+        agl,
+    };
+    step(aircraft, &mut copy, body, inputs, &mut env, dt, &mut out);
+    state.signals = copy.signals;
 }
 
 /// Everything one tick produces. Allocate it once with [`Output::new`] and reuse it.

@@ -149,9 +149,7 @@ fn evaluate(aircraft: &Aircraft, v: Real, alt: Real, x: [Real; 3]) -> Eval {
     };
     let mut state = State::new(aircraft);
     let rpm = def.engine.target_rpm(throttle);
-    for e in state.engines.iter_mut() {
-        e.rpm = rpm;
-    }
+    state.set_engine_rpm(rpm);
     let inputs = Inputs {
         controls: ControlInputs {
             pitch,

@@ -144,23 +144,58 @@ pub fn gust_axis(t: Real, seed: Real) -> Real {
 const GUST_NORM: Real = 1.0 / 1.9;
 
 /// The wind state of one aircraft.
+///
+/// Only [`WindState::step`] advances the sampling timer and the gust clock (read them with the
+/// accessors); the gust phase offset is the caller's to choose.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct WindState {
     /// The steady wind after scale and gradient, m/s (world).
-    pub steady: Vec3,
+    steady: Vec3,
     /// Time left until the next read of the weather source, s.
-    pub timer: Real,
+    timer: Real,
     /// Gust clock, s.
-    pub gust_clock: Real,
+    gust_clock: Real,
     /// True once the source has been read.
-    pub sampled: bool,
+    sampled: bool,
     /// How many times the source has been read.
-    pub reads: u64,
+    reads: u64,
     /// This aircraft's gust phase offset, rad, added to every axis seed.
     pub gust_seed: Real,
 }
 
 impl WindState {
+    /// The steady wind after scale and gradient, m/s (world): the last read of the source.
+    pub fn steady(&self) -> Vec3 {
+        self.steady
+    }
+
+    /// Time left until the next read of the weather source, s.
+    pub fn timer(&self) -> Real {
+        self.timer
+    }
+
+    /// The gust clock, s.
+    pub fn gust_clock(&self) -> Real {
+        self.gust_clock
+    }
+
+    /// True once the source has been read.
+    pub fn sampled(&self) -> bool {
+        self.sampled
+    }
+
+    /// How many times the source has been read.
+    pub fn reads(&self) -> u64 {
+        self.reads
+    }
+
+    /// Never read the source again: keep the last steady wind (calm if never read). For a copy of
+    /// a state that must not touch the weather ([`crate::model::refresh_signals`]).
+    pub(crate) fn freeze_source(&mut self) {
+        self.sampled = true;
+        self.timer = Real::MAX;
+    }
+
     /// Advance by `dt` and return the wind, m/s (world): steady + gust.
     ///
     /// `time` is the simulation time passed to the source, `position` the body's world position and

@@ -227,7 +227,7 @@ fn weather_source_read_at_2_hz() {
             &mut out,
         );
         if tick == 0 {
-            assert_eq!(state.wind.reads, 1, "read at the first tick");
+            assert_eq!(state.wind.reads(), 1, "read at the first tick");
         }
     }
     assert!(
@@ -235,7 +235,7 @@ fn weather_source_read_at_2_hz() {
         "{} reads in 10 s",
         src.reads
     );
-    assert_eq!(state.wind.reads, src.reads as u64);
+    assert_eq!(state.wind.reads(), src.reads as u64);
 }
 
 #[test]

@@ -299,3 +299,48 @@ fn batched_tick_equals_surface_force_panel_by_panel_bit_for_bit() {
         }
     }
 }
+
+#[test]
+fn refresh_signals_changes_only_the_signals() {
+    let aircraft = common::light_aircraft();
+    let mut state = State::new(&aircraft);
+    state.settle_trimmed(2000.0, pfc_core::controls::ControlInputs::default(), 0.0);
+    let before = state.clone();
+    // 50 m/s north, level, 300 m up.
+    let body = BodyState {
+        position: Vec3::new(0.0, 300.0, 0.0),
+        linear_velocity: Vec3::new(0.0, 0.0, -50.0),
+        ..Default::default()
+    };
+    let inputs = Inputs::default();
+    pfc_core::model::refresh_signals(&aircraft, &mut state, &body, &inputs, 300.0, 1.0 / 60.0);
+    // Calm (never sampled): airspeed = ground speed = 50 m/s = 180 km/h.
+    common::assert_close(state.signals.airspeed_kmh, 180.0, 1e-3, "airspeed, km/h");
+    common::assert_close(state.signals.altitude_m, 300.0, 1e-3, "altitude, m");
+    let mut rest = state.clone();
+    rest.signals = before.signals.clone();
+    assert_eq!(rest, before, "nothing but the signals moved");
+    assert_eq!(state.wind.reads(), 0, "the weather was not read");
+}
+
+#[test]
+fn settle_trimmed_and_restart_smoothing() {
+    let aircraft = common::light_aircraft();
+    let mut state = State::new(&aircraft);
+    let controls = pfc_core::controls::ControlInputs {
+        pitch: 0.1,
+        throttle: 0.6,
+        ..Default::default()
+    };
+    state.settle_trimmed(2100.0, controls, 5.0);
+    assert!(state.engines.iter().all(|e| e.rpm == 2100.0));
+    assert_eq!(state.applied, controls);
+    assert_eq!(state.flap_angle_deg, 5.0);
+    state.agl_smoothed = Some(12.0);
+    state.prev_velocity = Some(Vec3::new(1.0, 2.0, 3.0));
+    state.g_load = 2.5;
+    state.restart_smoothing();
+    assert_eq!(state.agl_smoothed, None);
+    assert_eq!(state.prev_velocity, None);
+    assert_eq!(state.g_load, 1.0);
+}

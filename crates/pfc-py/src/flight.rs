@@ -15,8 +15,7 @@ use std::sync::Arc;
 use pfc_core::aircraft::Aircraft;
 use pfc_core::controls::ControlInputs;
 use pfc_core::math::{self, Real, Vec3};
-use pfc_core::model::{self, BodyState, Environment, Inputs, Output, State};
-use pfc_core::wind::ConstantWind;
+use pfc_core::model::{self, BodyState, Inputs, State};
 use pfc_rapier::trim::{self, Trim};
 use pfc_rapier::world::{
     AircraftId, AircraftPose, FarColliders, Spawn, World, WorldConfig, attitude, default_gust_seed,
@@ -157,19 +156,8 @@ pub fn refresh_signals(world: &mut World, id: AircraftId) -> Result<()> {
     let flight = world.flight(id)?;
     let aircraft = flight.aircraft().clone();
     let inputs = flight.inputs;
-    let mut state = flight.state().clone();
-    state.wind.sampled = true;
-    state.wind.timer = Real::MAX;
-    let mut out = Output::new(&aircraft);
-    let mut calm = ConstantWind::calm();
-    let mut env = Environment {
-        weather: &mut calm,
-        agl,
-    };
-    model::step(
-        &aircraft, &mut state, &body, &inputs, &mut env, dt, &mut out,
-    );
-    world.flight_mut(id)?.state_mut().signals = state.signals;
+    let state = world.flight_mut(id)?.state_mut();
+    model::refresh_signals(&aircraft, state, &body, &inputs, agl, dt);
     Ok(())
 }
 
