@@ -135,13 +135,33 @@ impl WindParams {
 /// 40 minutes of gust clock at the fastest component; libm's beyond).
 #[inline]
 pub fn gust_axis(t: Real, seed: Real) -> Real {
-    let sin = |x: Real| math::sin_cos_poly(x).0;
-    (sin(0.7 * t + seed) + 0.6 * sin(1.7 * t + 2.3 * seed) + 0.3 * sin(3.1 * t + 5.1 * seed))
-        * GUST_NORM
+    let [a, b, c] = gust_phases(t, seed).map(|x| math::sin_cos_poly(x).0);
+    gust_sum(a, b, c)
 }
 
-/// 1/1.9, the gust signal's normalization (the sum of its three amplitudes).
+/// The gust signal's angular frequencies, rad/s (docs/model.md §6): 0.7, 1.7 and 3.1.
+pub const GUST_FREQUENCIES: [Real; 3] = [0.7, 1.7, 3.1];
+/// How far each component's phase moves per radian of seed: 1, 2.3 and 5.1, so that the three
+/// components of one axis do not line up.
+pub const GUST_SEED_FACTORS: [Real; 3] = [1.0, 2.3, 5.1];
+/// The components' amplitudes: 1, 0.6 and 0.3 (their sum, 1.9, is [`GUST_NORM`]'s divisor).
+pub const GUST_AMPLITUDES: [Real; 3] = [1.0, 0.6, 0.3];
+/// 1/1.9, the gust signal's normalization (the sum of [`GUST_AMPLITUDES`]), so that |g| ≤ 1.
 const GUST_NORM: Real = 1.0 / 1.9;
+
+/// The three phases of one gust axis at clock `t` s and seed `s` rad: `ωᵢ·t + kᵢ·s`.
+#[inline(always)]
+fn gust_phases(t: Real, s: Real) -> [Real; 3] {
+    let (w, k) = (GUST_FREQUENCIES, GUST_SEED_FACTORS);
+    [w[0] * t + k[0] * s, w[1] * t + k[1] * s, w[2] * t + k[2] * s]
+}
+
+/// One gust axis from the sines of its three phases: the amplitude-weighted sum, normalized.
+#[inline(always)]
+fn gust_sum(a: Real, b: Real, c: Real) -> Real {
+    let m = GUST_AMPLITUDES;
+    (m[0] * a + m[1] * b + m[2] * c) * GUST_NORM
+}
 
 /// The wind state of one aircraft.
 ///
@@ -246,11 +266,11 @@ pub fn gust(params: &WindParams, steady_speed: Real, t: Real, seed: Real) -> Vec
     // Nine phases, padded to twelve: three rows of four.
     let mut phases = [0.0; 12];
     for (p, s) in phases.chunks_exact_mut(3).zip(seeds) {
-        p.copy_from_slice(&[0.7 * t + s, 1.7 * t + 2.3 * s, 3.1 * t + 5.1 * s]);
+        p.copy_from_slice(&gust_phases(t, s));
     }
     let mut sines = [0.0; 12];
     math::sin_batch(&phases, &mut sines);
-    let axis = |k: usize| (sines[k] + 0.6 * sines[k + 1] + 0.3 * sines[k + 2]) * GUST_NORM;
+    let axis = |k: usize| gust_sum(sines[k], sines[k + 1], sines[k + 2]);
     Vec3::new(
         amp * axis(0),
         amp * params.gust_vertical_scale * axis(3),
