@@ -31,6 +31,8 @@ use crate::math::{self, Real};
 pub const MIN_THRUST_FRACTION: Real = 0.001;
 /// Most engines one aircraft may have (the failure mask is a `u32`).
 pub const MAX_ENGINES: usize = 32;
+/// RPM to propeller degrees per second (360° per revolution / 60 s).
+pub const RPM_TO_DEG_PER_S: Real = 6.0;
 
 /// The engine tunables, shared by all engines of an aircraft.
 #[derive(Clone, Debug, PartialEq)]
@@ -165,7 +167,7 @@ pub fn step_engines(
             e.rpm = def.step_rpm(e.rpm, target, dt);
             *t = def.thrust(e.rpm, hull_health);
         }
-        e.propeller_angle_deg = math::wrap_360(e.propeller_angle_deg + e.rpm * 6.0 * dt);
+        e.propeller_angle_deg = math::wrap_360(e.propeller_angle_deg + e.rpm * RPM_TO_DEG_PER_S * dt);
         total += *t;
         rpm_sum += e.rpm;
     }

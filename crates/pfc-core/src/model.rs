@@ -62,8 +62,8 @@ pub const GRAVITY: Real = 9.81;
 pub const G_LOAD_SMOOTHING: Real = 0.1;
 /// m/s to km/h.
 pub const MS_TO_KMH: Real = 3.6;
-/// RPM to propeller degrees per second (360° per revolution / 60 s).
-pub const RPM_TO_DEG_PER_S: Real = 6.0;
+/// RPM to propeller degrees per second; defined with the engines, re-exported here.
+pub use crate::engine::RPM_TO_DEG_PER_S;
 
 /// The rigid body as the physics engine sees it.
 #[derive(Clone, Copy, Debug, PartialEq)]

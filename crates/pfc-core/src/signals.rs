@@ -29,6 +29,7 @@
 use alloc::vec::Vec;
 use core::fmt;
 
+use crate::engine::RPM_TO_DEG_PER_S;
 use crate::math::{self, Real};
 
 /// Largest magnitude a signal may carry; beyond it SafeNum writes 0.
@@ -500,7 +501,7 @@ impl Signals {
         Ok(s)
     }
 
-    /// Advance the propeller angles by RPM·6·dt degrees, from the `engine_rpm` fractions and
+    /// Advance the propeller angles by RPM·[`RPM_TO_DEG_PER_S`]·dt degrees, from the `engine_rpm` fractions and
     /// `max_rpm`: what every peer does locally.
     pub fn advance_propellers(&mut self, max_rpm: Real, dt: Real) {
         for (a, r) in self
@@ -508,7 +509,7 @@ impl Signals {
             .iter_mut()
             .zip(self.engine_rpm.iter())
         {
-            *a = math::wrap_360(*a + r * max_rpm * 6.0 * dt);
+            *a = math::wrap_360(*a + r * max_rpm * RPM_TO_DEG_PER_S * dt);
         }
     }
 }

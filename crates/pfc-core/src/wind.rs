@@ -210,7 +210,7 @@ impl WindState {
     }
 
     /// Never read the source again: keep the last steady wind (calm if never read). For a copy of
-    /// a state that must not touch the weather ([`crate::model::refresh_signals`]).
+    /// a state that must not touch the weather (the tick module's `refresh_signals`).
     pub(crate) fn freeze_source(&mut self) {
         self.sampled = true;
         self.timer = Real::MAX;
