@@ -51,7 +51,14 @@ pub const MAX_CONTROL_DEFLECTION_DEG: Real = 45.0;
 #[cfg_attr(feature = "serde", serde(rename_all = "snake_case"))]
 pub enum AirflowMode {
     /// Every surface sees the aircraft's airflow at the centre of mass (the original add-on).
+    ///
+    /// TOML: `"center_of_mass"`, the spelling of the `center_of_mass` field; `"centre_of_mass"`
+    /// is accepted on input too.
     #[default]
+    #[cfg_attr(
+        feature = "serde",
+        serde(rename = "center_of_mass", alias = "centre_of_mass")
+    )]
     CentreOfMass,
     /// Each surface adds its own motion ω × r: physical roll, pitch and yaw damping.
     PerSurface,
@@ -187,7 +194,9 @@ pub struct AircraftDef {
     /// Principal moments of inertia about the body X (pitch), Y (yaw) and Z (roll) axes through the
     /// centre of mass, kg·m².
     pub inertia: [Real; 3],
-    /// Centre of mass in the body frame, m.
+    /// Centre of mass in the body frame, m. TOML: `center_of_mass` (`centre_of_mass` is accepted
+    /// on input too).
+    #[cfg_attr(feature = "serde", serde(alias = "centre_of_mass"))]
     pub center_of_mass: [Real; 3],
     /// Which airflow each surface sees.
     pub airflow: AirflowMode,
@@ -675,10 +684,13 @@ impl AircraftDef {
         })
     }
 
-    /// This definition as TOML.
+    /// This definition as TOML, which [`AircraftDef::from_toml_str`] reads back to the same value.
+    ///
+    /// Fails (path `<toml>`, with the serializer's reason) only where TOML cannot hold a value, e.g.
+    /// a non-finite number the serializer refuses.
     #[cfg(feature = "toml")]
-    pub fn to_toml_string(&self) -> String {
-        toml::to_string(self).unwrap_or_default()
+    pub fn to_toml_string(&self) -> Result<String, DefinitionError> {
+        toml::to_string(self).map_err(|e| DefinitionError::new("<toml>", e.to_string()))
     }
 }
 

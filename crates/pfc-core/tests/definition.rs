@@ -287,13 +287,30 @@ mod toml_loader {
             position: [0.0, -1.2, -1.0],
             ..Default::default()
         });
-        let text = def.to_toml_string();
+        let text = def.to_toml_string().unwrap();
         assert!(text.contains("[[surfaces]]"), "{text}");
         let back = AircraftDef::from_toml_str(&text).unwrap();
         assert_eq!(back, def);
         assert_eq!(
-            AircraftDef::from_toml_str(&AircraftDef::default().to_toml_string()).unwrap(),
+            AircraftDef::from_toml_str(&AircraftDef::default().to_toml_string().unwrap()).unwrap(),
             AircraftDef::default()
         );
+    }
+
+    #[test]
+    fn center_of_mass_is_canonical_and_centre_of_mass_is_accepted() {
+        use pfc_core::aircraft::AirflowMode;
+        let american = "center_of_mass = [0.0, -0.25, 0.5]\nairflow = \"center_of_mass\"\n";
+        let british = "centre_of_mass = [0.0, -0.25, 0.5]\nairflow = \"centre_of_mass\"\n";
+        let a = AircraftDef::from_toml_str(american).unwrap();
+        let b = AircraftDef::from_toml_str(british).unwrap();
+        assert_eq!(a, b);
+        assert_eq!(a.center_of_mass, [0.0, -0.25, 0.5]);
+        assert_eq!(a.airflow, AirflowMode::CentreOfMass);
+        // Written back, both use the one canonical spelling.
+        let text = b.to_toml_string().unwrap();
+        assert!(text.contains("center_of_mass = ["), "{text}");
+        assert!(text.contains("airflow = \"center_of_mass\""), "{text}");
+        assert!(!text.contains("centre"), "{text}");
     }
 }
