@@ -7,11 +7,14 @@ use std::hint::black_box;
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use pfc::core::aero::{AeroParams, LiftModel, SurfaceFrame, surface_force};
-use pfc::core::aircraft::{Aircraft, AircraftDef, SurfaceDef};
-use pfc::core::controls::{ControlAxis, ControlInputs};
+use pfc::core::controls::ControlInputs;
 use pfc::core::math::{Vec3, rad};
 use pfc::core::model::{BodyState, Environment, Inputs, Output, State, step};
 use pfc::core::wind::ConstantWind;
+
+/// The core's test helpers, for the 8-panel aircraft the tick is measured on (written once, there).
+#[path = "../crates/pfc-core/tests/common/mod.rs"]
+mod common;
 
 fn bench_surface(c: &mut Criterion) {
     let mut g = c.benchmark_group("surface_force");
@@ -42,62 +45,8 @@ fn bench_surface(c: &mut Criterion) {
     g.finish();
 }
 
-/// Eight panels: wing, aileron and elevator mirrored (6), one fin and one ventral fin.
-fn eight_panel_aircraft() -> Aircraft {
-    let fin = |name: &str, y: f32, axis| SurfaceDef {
-        name: name.into(),
-        position: [0.0, y, 4.6],
-        rotation_deg: [0.0, 0.0, -90.0],
-        mirror: false,
-        chord: 1.1,
-        span: 1.2,
-        flap_fraction: 0.35,
-        control_axis: axis,
-        ..Default::default()
-    };
-    let def = AircraftDef {
-        surfaces: vec![
-            SurfaceDef {
-                name: "wing".into(),
-                position: [2.2, 0.0, 0.0],
-                chord: 1.5,
-                span: 4.0,
-                aspect_ratio_override: 7.3,
-                ..Default::default()
-            },
-            SurfaceDef {
-                name: "aileron".into(),
-                position: [4.8, 0.0, 0.0],
-                chord: 1.5,
-                span: 1.2,
-                flap_fraction: 0.25,
-                aspect_ratio_override: 7.3,
-                control_axis: ControlAxis::Aileron,
-                ..Default::default()
-            },
-            SurfaceDef {
-                name: "elevator".into(),
-                position: [0.9, 0.0, 4.5],
-                chord: 1.0,
-                span: 1.8,
-                flap_fraction: 0.4,
-                control_axis: ControlAxis::Elevator,
-                lift_model: LiftModel::KhanNahon,
-                ..Default::default()
-            },
-            fin("fin", 0.8, ControlAxis::Rudder),
-            fin("ventral", -0.4, ControlAxis::None),
-        ],
-        ..Default::default()
-    };
-    let a = def.validate().expect("the bench aircraft validates");
-    assert_eq!(a.panels().len(), 8);
-    assert_eq!(a.engine_count(), 1);
-    a
-}
-
 fn bench_tick(c: &mut Criterion) {
-    let aircraft = eight_panel_aircraft();
+    let aircraft = common::eight_panel_aircraft();
     let mut state = State::new(&aircraft);
     let mut out = Output::new(&aircraft);
     // A nonzero wind, so the gusts are active; read from the source at 2 Hz as in flight.

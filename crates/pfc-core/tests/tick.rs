@@ -344,3 +344,11 @@ fn settle_trimmed_and_restart_smoothing() {
     assert_eq!(state.prev_velocity, None);
     assert_eq!(state.g_load, 1.0);
 }
+
+#[test]
+fn the_bench_aircraft_fills_one_lane_batch() {
+    // 3 mirrored surfaces (6 panels) + 2 fins = 8 panels, 1 engine: 8 + 1 + 1 impulses.
+    let aircraft = common::eight_panel_aircraft();
+    assert_eq!(aircraft.panels().len(), 8);
+    assert_eq!(Output::new(&aircraft).impulses.len(), 10);
+}

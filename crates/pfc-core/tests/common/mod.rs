@@ -1,9 +1,10 @@
-//! Helpers shared by the integration tests: tolerance checks, airflow at a given angle of attack and
-//! a small reference aircraft.
+//! Helpers shared by the integration tests (and, through `#[path]`, by `benches/core_bench.rs`):
+//! tolerance checks, airflow at a given angle of attack and small reference aircraft.
 //!
 //! Each test binary uses a different subset, so unused helpers are expected here.
 #![allow(dead_code)]
 
+use pfc_core::aero::LiftModel;
 use pfc_core::aircraft::{Aircraft, AircraftDef, SurfaceDef};
 use pfc_core::controls::ControlAxis;
 use pfc_core::math::{Real, Vec3};
@@ -91,6 +92,61 @@ pub fn light_aircraft() -> Aircraft {
     light_aircraft_def()
         .validate()
         .expect("the reference aircraft validates")
+}
+
+/// The aircraft `benches/core_bench.rs` times: eight panels, one full lane batch of the tick (wing,
+/// aileron and a Khan & Nahon elevator, mirrored: 6; a fin and a ventral fin), one engine.
+pub fn eight_panel_aircraft() -> Aircraft {
+    let fin = |name: &str, y: f32, axis| SurfaceDef {
+        name: name.into(),
+        position: [0.0, y, 4.6],
+        rotation_deg: [0.0, 0.0, -90.0],
+        mirror: false,
+        chord: 1.1,
+        span: 1.2,
+        flap_fraction: 0.35,
+        control_axis: axis,
+        ..Default::default()
+    };
+    let def = AircraftDef {
+        surfaces: vec![
+            SurfaceDef {
+                name: "wing".into(),
+                position: [2.2, 0.0, 0.0],
+                chord: 1.5,
+                span: 4.0,
+                aspect_ratio_override: 7.3,
+                ..Default::default()
+            },
+            SurfaceDef {
+                name: "aileron".into(),
+                position: [4.8, 0.0, 0.0],
+                chord: 1.5,
+                span: 1.2,
+                flap_fraction: 0.25,
+                aspect_ratio_override: 7.3,
+                control_axis: ControlAxis::Aileron,
+                ..Default::default()
+            },
+            SurfaceDef {
+                name: "elevator".into(),
+                position: [0.9, 0.0, 4.5],
+                chord: 1.0,
+                span: 1.8,
+                flap_fraction: 0.4,
+                control_axis: ControlAxis::Elevator,
+                lift_model: LiftModel::KhanNahon,
+                ..Default::default()
+            },
+            fin("fin", 0.8, ControlAxis::Rudder),
+            fin("ventral", -0.4, ControlAxis::None),
+        ],
+        ..Default::default()
+    };
+    let a = def.validate().expect("the bench aircraft validates");
+    assert_eq!(a.panels().len(), 8);
+    assert_eq!(a.engine_count(), 1);
+    a
 }
 
 /// One tick of `aircraft` from a fresh state, with the given weather source and AGL.
