@@ -40,20 +40,19 @@
 
 use crate::math::{self, PI, Real, Vec3};
 
+mod khan_nahon;
+pub use khan_nahon::{
+    KN_MAX_DEFLECTION, KN_MAX_FLAP_FRACTION, KN_TRANSITION, KN_TRANSITION_SPREAD, kn_cd90,
+    kn_corrected_slope, kn_flap_effectiveness, kn_stall_normal, kn_viscous_factor,
+};
+use khan_nahon::{kn_finite_plate, kn_moment, kn_normal};
+
 /// Below this airspeed at the panel a surface makes no force, m/s (docs/model.md §2.1 step 1).
 pub const MIN_SURFACE_AIRSPEED: Real = 0.1;
 /// Control deflection limit applied to every surface, rad (±45°, docs/model.md §2.1 step 4).
 pub const MAX_DEFLECTION: Real = 45.0 * math::DEG_TO_RAD;
 /// Width of the spec model's post-stall blend into the flat plate, rad (15°).
 pub const SPEC_STALL_BLEND: Real = 15.0 * math::DEG_TO_RAD;
-/// Khan & Nahon: deflection limit of the flap model, rad (±50°).
-pub const KN_MAX_DEFLECTION: Real = 50.0 * math::DEG_TO_RAD;
-/// Khan & Nahon: largest flap chord fraction the thin-airfoil flap model accepts.
-pub const KN_MAX_FLAP_FRACTION: Real = 0.4;
-/// Khan & Nahon: the stall transition width at zero deflection, rad (10°).
-pub const KN_TRANSITION: Real = 10.0 * math::DEG_TO_RAD;
-/// Khan & Nahon: how much the transition narrows or widens at the full ±50° deflection, rad (5°).
-pub const KN_TRANSITION_SPREAD: Real = 5.0 * math::DEG_TO_RAD;
 /// A lift direction shorter than this (flow along the normal or along the span) means no lift.
 const LIFT_DIRECTION_EPS: Real = 1.0e-6;
 
@@ -341,75 +340,6 @@ pub(crate) fn spec_linear_lift(lift_slope: Real, zero_lift_aoa: Real, a_eff: Rea
 #[inline(always)]
 pub(crate) fn spec_drag(skin: Real, induced: Real, post_stall: Real, cl: Real, sin: Real) -> Real {
     skin + cl * cl * induced + post_stall * sin * sin
-}
-
-/// Khan & Nahon's finite-wing lift slope: a = a2D·AR / (AR + 2·(AR + 4)/(AR + 2)).
-pub fn kn_corrected_slope(lift_slope_2d: Real, aspect_ratio: Real) -> Real {
-    let ar = aspect_ratio;
-    lift_slope_2d * ar / (ar + 2.0 * (ar + 4.0) / (ar + 2.0))
-}
-
-/// Thin-airfoil flap effectiveness τ = 1 − (θ − sin θ)/π with θ = acos(2E − 1), E clamped to
-/// [0, 0.4].
-pub fn kn_flap_effectiveness(flap_fraction: Real) -> Real {
-    let e = math::clamp(flap_fraction, 0.0, KN_MAX_FLAP_FRACTION);
-    let x = math::clamp(2.0 * e - 1.0, -1.0, 1.0);
-    // θ ∈ [0, π], so sin θ = √(1 − x²) and θ = atan2(sin θ, x).
-    let sin_theta = math::sqrt(1.0 - x * x);
-    let theta = math::atan2_poly(sin_theta, x);
-    1.0 - (theta - sin_theta) / PI
-}
-
-/// Viscous flap factor η: 0.8 up to 10° of deflection, falling linearly to 0.4 at 60°.
-pub fn kn_viscous_factor(delta: Real) -> Real {
-    const LO: Real = 10.0 * math::DEG_TO_RAD;
-    const HI: Real = 60.0 * math::DEG_TO_RAD;
-    const INV_WIDTH: Real = 1.0 / (HI - LO);
-    let d = math::abs(delta);
-    if d <= LO {
-        0.8
-    } else if d >= HI {
-        0.4
-    } else {
-        math::lerp(0.8, 0.4, (d - LO) * INV_WIDTH)
-    }
-}
-
-/// The deep-stall drag coefficient at 90°: Cd90 = 1.98 − 0.0426·δ² + 0.21·δ (δ in rad).
-#[inline]
-pub fn kn_cd90(delta: Real) -> Real {
-    1.98 - 0.0426 * delta * delta + 0.21 * delta
-}
-
-/// The finite-plate term 0.41·(1 − e^(−17/AR)) of [`kn_stall_normal`].
-fn kn_finite_plate(aspect_ratio: Real) -> Real {
-    0.41 * (1.0 - math::exp(-17.0 / aspect_ratio))
-}
-
-/// Khan & Nahon's normal-force coefficient of a finite plate at effective angle `alpha_e`:
-/// Cn = Cd90·sin αe·(1/(0.56 + 0.44·|sin αe|) − 0.41·(1 − e^(−17/AR))).
-pub fn kn_stall_normal(cd90: Real, alpha_e: Real, aspect_ratio: Real) -> Real {
-    kn_normal(
-        cd90,
-        math::sin_cos_poly(alpha_e).0,
-        kn_finite_plate(aspect_ratio),
-    )
-}
-
-/// [`kn_stall_normal`] from sin αe and the finite-plate term.
-#[inline]
-fn kn_normal(cd90: Real, sin_ae: Real, finite: Real) -> Real {
-    cd90 * sin_ae * (1.0 / (0.56 + 0.44 * math::abs(sin_ae)) - finite)
-}
-
-/// Quarter-chord moment from the normal force: Cm = −Cn·(0.25 − 0.175·(1 − 2|αe|/π)).
-///
-/// |αe| is limited to 90°: in reverse flow the centre of pressure is held at mid-chord.
-#[inline]
-fn kn_moment(cn: Real, alpha_e: Real) -> Real {
-    const TWO_OVER_PI: Real = 2.0 / PI;
-    let ae = math::clamp(math::abs(alpha_e), 0.0, PI / 2.0);
-    -cn * (0.25 - 0.175 * (1.0 - ae * TWO_OVER_PI))
 }
 
 /// The derived constants of a Khan & Nahon surface at one deflection.

@@ -22,8 +22,6 @@
 
 use alloc::format;
 use alloc::string::String;
-#[cfg(feature = "toml")]
-use alloc::string::ToString;
 use alloc::vec::Vec;
 use core::fmt;
 
@@ -33,6 +31,9 @@ use crate::controls::{ControlAxis, FlapController, InputShaper};
 use crate::engine::{EngineDef, MAX_ENGINES};
 use crate::math::{self, Quat, Real, Vec3};
 pub use crate::panel::Panel;
+
+#[cfg(feature = "toml")]
+mod toml_io;
 use crate::panel::PanelLanes;
 use crate::wind::WindParams;
 
@@ -672,32 +673,4 @@ impl AircraftDef {
             max_deflection: math::rad(self.max_control_deflection_deg),
         })
     }
-
-    /// Parse a TOML definition. Omitted fields take their defaults; an unknown field is an error that
-    /// names it. The result is not yet validated: call [`AircraftDef::validate`].
-    #[cfg(feature = "toml")]
-    pub fn from_toml_str(text: &str) -> Result<Self, DefinitionError> {
-        toml::from_str(text).map_err(|e| {
-            let reason = e.message().to_string();
-            let path = toml_error_path(text, &e).unwrap_or_else(|| String::from("<toml>"));
-            DefinitionError::new(path, reason)
-        })
-    }
-
-    /// This definition as TOML, which [`AircraftDef::from_toml_str`] reads back to the same value.
-    ///
-    /// Fails (path `<toml>`, with the serializer's reason) only where TOML cannot hold a value, e.g.
-    /// a non-finite number the serializer refuses.
-    #[cfg(feature = "toml")]
-    pub fn to_toml_string(&self) -> Result<String, DefinitionError> {
-        toml::to_string(self).map_err(|e| DefinitionError::new("<toml>", e.to_string()))
-    }
-}
-
-/// The `line N` location of a TOML error, for the error path.
-#[cfg(feature = "toml")]
-fn toml_error_path(text: &str, e: &toml::de::Error) -> Option<String> {
-    let span = e.span()?;
-    let line = text[..span.start.min(text.len())].matches('\n').count() + 1;
-    Some(format!("line {line}"))
 }

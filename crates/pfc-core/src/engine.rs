@@ -167,7 +167,8 @@ pub fn step_engines(
             e.rpm = def.step_rpm(e.rpm, target, dt);
             *t = def.thrust(e.rpm, hull_health);
         }
-        e.propeller_angle_deg = math::wrap_360(e.propeller_angle_deg + e.rpm * RPM_TO_DEG_PER_S * dt);
+        e.propeller_angle_deg =
+            math::wrap_360(e.propeller_angle_deg + e.rpm * RPM_TO_DEG_PER_S * dt);
         total += *t;
         rpm_sum += e.rpm;
     }

@@ -105,6 +105,7 @@ pub mod math;
 pub mod model;
 mod panel;
 pub mod signals;
+mod state;
 pub mod trim;
 pub mod wind;
 

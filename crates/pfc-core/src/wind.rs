@@ -144,7 +144,7 @@ pub const GUST_FREQUENCIES: [Real; 3] = [0.7, 1.7, 3.1];
 /// How far each component's phase moves per radian of seed: 1, 2.3 and 5.1, so that the three
 /// components of one axis do not line up.
 pub const GUST_SEED_FACTORS: [Real; 3] = [1.0, 2.3, 5.1];
-/// The components' amplitudes: 1, 0.6 and 0.3 (their sum, 1.9, is [`GUST_NORM`]'s divisor).
+/// The components' amplitudes: 1, 0.6 and 0.3; their sum, 1.9, normalizes the signal to |g| ≤ 1.
 pub const GUST_AMPLITUDES: [Real; 3] = [1.0, 0.6, 0.3];
 /// 1/1.9, the gust signal's normalization (the sum of [`GUST_AMPLITUDES`]), so that |g| ≤ 1.
 const GUST_NORM: Real = 1.0 / 1.9;
@@ -153,7 +153,11 @@ const GUST_NORM: Real = 1.0 / 1.9;
 #[inline(always)]
 fn gust_phases(t: Real, s: Real) -> [Real; 3] {
     let (w, k) = (GUST_FREQUENCIES, GUST_SEED_FACTORS);
-    [w[0] * t + k[0] * s, w[1] * t + k[1] * s, w[2] * t + k[2] * s]
+    [
+        w[0] * t + k[0] * s,
+        w[1] * t + k[1] * s,
+        w[2] * t + k[2] * s,
+    ]
 }
 
 /// One gust axis from the sines of its three phases: the amplitude-weighted sum, normalized.

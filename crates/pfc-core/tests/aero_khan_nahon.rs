@@ -280,6 +280,9 @@ fn stalled_flag_uses_the_flap_shifted_stall_angle() {
         stall_angle_low_deg: -15.0,
         ..Default::default()
     };
-    assert!(!common::stalled_in_tick(tail.clone(), 14.0, 0.0), "tick, no flap");
+    assert!(
+        !common::stalled_in_tick(tail.clone(), 14.0, 0.0),
+        "tick, no flap"
+    );
     assert!(common::stalled_in_tick(tail, 14.0, -0.4), "tick, flap 10°");
 }

@@ -270,7 +270,14 @@ fn stalled_flag_is_alpha_eff_outside_the_stall_angles() {
     // Stall at ±15°: 16° is past it, 14° is not, in the scalar path and in the tick's lanes.
     let p = spec();
     let at = |deg: Real, delta: Real| {
-        surface_force(&p, &SurfaceFrame::identity(), flow_at(rad(deg), 50.0), delta, RHO).stalled
+        surface_force(
+            &p,
+            &SurfaceFrame::identity(),
+            flow_at(rad(deg), 50.0),
+            delta,
+            RHO,
+        )
+        .stalled
     };
     assert!(at(16.0, 0.0), "16° > 15°: stalled");
     assert!(!at(14.0, 0.0), "14° < 15°: attached");
@@ -282,7 +289,14 @@ fn stalled_flag_is_alpha_eff_outside_the_stall_angles() {
     };
     let f = |deg: Real, delta_deg: Real| {
         let flow = flow_at(rad(deg), 50.0);
-        surface_force(&flapped, &SurfaceFrame::identity(), flow, rad(delta_deg), RHO).stalled
+        surface_force(
+            &flapped,
+            &SurfaceFrame::identity(),
+            flow,
+            rad(delta_deg),
+            RHO,
+        )
+        .stalled
     };
     assert!(!f(12.0, 4.0), "α_eff = 12° + 0.5·4° = 14°: attached");
     assert!(f(12.0, 8.0), "α_eff = 12° + 0.5·8° = 16°: stalled");
@@ -295,6 +309,9 @@ fn stalled_flag_is_alpha_eff_outside_the_stall_angles() {
         mirror: false,
         ..Default::default()
     };
-    assert!(common::stalled_in_tick(wing.clone(), 16.0, 0.0), "tick at 16°");
+    assert!(
+        common::stalled_in_tick(wing.clone(), 16.0, 0.0),
+        "tick at 16°"
+    );
     assert!(!common::stalled_in_tick(wing, 14.0, 0.0), "tick at 14°");
 }

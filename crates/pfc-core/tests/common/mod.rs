@@ -208,10 +208,7 @@ pub fn stalled_in_tick(surface: SurfaceDef, alpha_deg: Real, pitch: Real) -> boo
     let (mut state, mut out) = (State::new(&aircraft), Output::new(&aircraft));
     let body = BodyState {
         position: Vec3::new(0.0, 1000.0, 0.0),
-        orientation: pfc_core::math::Quat::from_axis_angle(
-            &Vec3::x_axis(),
-            alpha_deg.to_radians(),
-        ),
+        orientation: pfc_core::math::Quat::from_axis_angle(&Vec3::x_axis(), alpha_deg.to_radians()),
         linear_velocity: Vec3::new(0.0, 0.0, -50.0),
         angular_velocity: Vec3::zeros(),
     };
@@ -227,7 +224,15 @@ pub fn stalled_in_tick(surface: SurfaceDef, alpha_deg: Real, pitch: Real) -> boo
         weather: &mut calm,
         agl: 1000.0,
     };
-    step(&aircraft, &mut state, &body, &inputs, &mut env, 1.0 / 120.0, &mut out);
+    step(
+        &aircraft,
+        &mut state,
+        &body,
+        &inputs,
+        &mut env,
+        1.0 / 120.0,
+        &mut out,
+    );
     assert_eq!(out.surfaces.len(), 1);
     out.surfaces[0].stalled
 }
