@@ -40,20 +40,19 @@
 
 use crate::math::{self, PI, Real, Vec3};
 
+mod khan_nahon;
+pub use khan_nahon::{
+    KN_MAX_DEFLECTION, KN_MAX_FLAP_FRACTION, KN_TRANSITION, KN_TRANSITION_SPREAD, kn_cd90,
+    kn_corrected_slope, kn_flap_effectiveness, kn_stall_normal, kn_viscous_factor,
+};
+use khan_nahon::{kn_finite_plate, kn_moment, kn_normal};
+
 /// Below this airspeed at the panel a surface makes no force, m/s (docs/model.md §2.1 step 1).
 pub const MIN_SURFACE_AIRSPEED: Real = 0.1;
 /// Control deflection limit applied to every surface, rad (±45°, docs/model.md §2.1 step 4).
 pub const MAX_DEFLECTION: Real = 45.0 * math::DEG_TO_RAD;
 /// Width of the spec model's post-stall blend into the flat plate, rad (15°).
 pub const SPEC_STALL_BLEND: Real = 15.0 * math::DEG_TO_RAD;
-/// Khan & Nahon: deflection limit of the flap model, rad (±50°).
-pub const KN_MAX_DEFLECTION: Real = 50.0 * math::DEG_TO_RAD;
-/// Khan & Nahon: largest flap chord fraction the thin-airfoil flap model accepts.
-pub const KN_MAX_FLAP_FRACTION: Real = 0.4;
-/// Khan & Nahon: the stall transition width at zero deflection, rad (10°).
-pub const KN_TRANSITION: Real = 10.0 * math::DEG_TO_RAD;
-/// Khan & Nahon: how much the transition narrows or widens at the full ±50° deflection, rad (5°).
-pub const KN_TRANSITION_SPREAD: Real = 5.0 * math::DEG_TO_RAD;
 /// A lift direction shorter than this (flow along the normal or along the span) means no lift.
 const LIFT_DIRECTION_EPS: Real = 1.0e-6;
 
@@ -71,7 +70,7 @@ pub enum LiftModel {
 
 /// The aerodynamic constants of one panel, in SI units, ready to evaluate.
 ///
-/// Built by [`crate::aircraft::AircraftDef::validate`] from a [`crate::aircraft::SurfaceDef`];
+/// Built by `AircraftDef::validate` (in the `aircraft` module) from a `SurfaceDef`;
 /// construct it yourself only to study one surface.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct AeroParams {
@@ -257,6 +256,20 @@ pub(crate) fn coefficients_with(
     alpha: Angle,
     delta: Real,
 ) -> Coefficients {
+    coefficients_and_stall(p, k, alpha, delta).0
+}
+
+/// [`coefficients_with`], and whether the panel is stalled: for the spec model α_eff = α + δ·E
+/// outside [αs−, αs+] (docs/model.md §2.1), for Khan & Nahon α outside its flap-shifted stall
+/// angles [αs−', αs+'] (docs/model.md §2.2). The lift model itself decides, so the flag and the
+/// coefficients always agree.
+#[inline]
+pub(crate) fn coefficients_and_stall(
+    p: &AeroParams,
+    k: &AeroConstants,
+    alpha: Angle,
+    delta: Real,
+) -> (Coefficients, bool) {
     let delta = math::clamp(delta, -MAX_DEFLECTION, MAX_DEFLECTION);
     match p.model {
         LiftModel::Spec => spec_coefficients(p, k, alpha, delta),
@@ -267,10 +280,16 @@ pub(crate) fn coefficients_with(
 /// docs/model.md §2.1, steps 4 to 6. The sine and cosine of α_eff = α + δ·E come from those of α and of
 /// δ·E (|δ·E| ≤ 45°, where [`math::sin_cos_reduced`] needs no argument reduction) by angle addition.
 #[inline]
-fn spec_coefficients(p: &AeroParams, k: &AeroConstants, alpha: Angle, delta: Real) -> Coefficients {
+fn spec_coefficients(
+    p: &AeroParams,
+    k: &AeroConstants,
+    alpha: Angle,
+    delta: Real,
+) -> (Coefficients, bool) {
     let a_eff = spec_effective_angle(alpha, delta * p.flap_fraction);
     let a = a_eff.rad;
-    let cl = if a >= p.stall_low && a <= p.stall_high {
+    let attached = a >= p.stall_low && a <= p.stall_high;
+    let cl = if attached {
         spec_linear_lift(p.lift_slope, p.zero_lift_aoa, a)
     } else {
         let stall = if a > p.stall_high {
@@ -289,11 +308,12 @@ fn spec_coefficients(p: &AeroParams, k: &AeroConstants, alpha: Angle, delta: Rea
             b * cl_stall + (1.0 - b) * flat
         }
     };
-    Coefficients {
+    let c = Coefficients {
         cl,
         cd: spec_drag(p.skin_friction, k.induced, p.post_stall_drag, cl, a_eff.sin),
         cm: 0.0,
-    }
+    };
+    (c, !attached)
 }
 
 /// The spec model's α_eff = α + `flap` (δ·E, |δ·E| ≤ 45°) with its sine and cosine.
@@ -320,75 +340,6 @@ pub(crate) fn spec_linear_lift(lift_slope: Real, zero_lift_aoa: Real, a_eff: Rea
 #[inline(always)]
 pub(crate) fn spec_drag(skin: Real, induced: Real, post_stall: Real, cl: Real, sin: Real) -> Real {
     skin + cl * cl * induced + post_stall * sin * sin
-}
-
-/// Khan & Nahon's finite-wing lift slope: a = a2D·AR / (AR + 2·(AR + 4)/(AR + 2)).
-pub fn kn_corrected_slope(lift_slope_2d: Real, aspect_ratio: Real) -> Real {
-    let ar = aspect_ratio;
-    lift_slope_2d * ar / (ar + 2.0 * (ar + 4.0) / (ar + 2.0))
-}
-
-/// Thin-airfoil flap effectiveness τ = 1 − (θ − sin θ)/π with θ = acos(2E − 1), E clamped to
-/// [0, 0.4].
-pub fn kn_flap_effectiveness(flap_fraction: Real) -> Real {
-    let e = math::clamp(flap_fraction, 0.0, KN_MAX_FLAP_FRACTION);
-    let x = math::clamp(2.0 * e - 1.0, -1.0, 1.0);
-    // θ ∈ [0, π], so sin θ = √(1 − x²) and θ = atan2(sin θ, x).
-    let sin_theta = math::sqrt(1.0 - x * x);
-    let theta = math::atan2_poly(sin_theta, x);
-    1.0 - (theta - sin_theta) / PI
-}
-
-/// Viscous flap factor η: 0.8 up to 10° of deflection, falling linearly to 0.4 at 60°.
-pub fn kn_viscous_factor(delta: Real) -> Real {
-    const LO: Real = 10.0 * math::DEG_TO_RAD;
-    const HI: Real = 60.0 * math::DEG_TO_RAD;
-    const INV_WIDTH: Real = 1.0 / (HI - LO);
-    let d = math::abs(delta);
-    if d <= LO {
-        0.8
-    } else if d >= HI {
-        0.4
-    } else {
-        math::lerp(0.8, 0.4, (d - LO) * INV_WIDTH)
-    }
-}
-
-/// The deep-stall drag coefficient at 90°: Cd90 = 1.98 − 0.0426·δ² + 0.21·δ (δ in rad).
-#[inline]
-pub fn kn_cd90(delta: Real) -> Real {
-    1.98 - 0.0426 * delta * delta + 0.21 * delta
-}
-
-/// The finite-plate term 0.41·(1 − e^(−17/AR)) of [`kn_stall_normal`].
-fn kn_finite_plate(aspect_ratio: Real) -> Real {
-    0.41 * (1.0 - math::exp(-17.0 / aspect_ratio))
-}
-
-/// Khan & Nahon's normal-force coefficient of a finite plate at effective angle `alpha_e`:
-/// Cn = Cd90·sin αe·(1/(0.56 + 0.44·|sin αe|) − 0.41·(1 − e^(−17/AR))).
-pub fn kn_stall_normal(cd90: Real, alpha_e: Real, aspect_ratio: Real) -> Real {
-    kn_normal(
-        cd90,
-        math::sin_cos_poly(alpha_e).0,
-        kn_finite_plate(aspect_ratio),
-    )
-}
-
-/// [`kn_stall_normal`] from sin αe and the finite-plate term.
-#[inline]
-fn kn_normal(cd90: Real, sin_ae: Real, finite: Real) -> Real {
-    cd90 * sin_ae * (1.0 / (0.56 + 0.44 * math::abs(sin_ae)) - finite)
-}
-
-/// Quarter-chord moment from the normal force: Cm = −Cn·(0.25 − 0.175·(1 − 2|αe|/π)).
-///
-/// |αe| is limited to 90°: in reverse flow the centre of pressure is held at mid-chord.
-#[inline]
-fn kn_moment(cn: Real, alpha_e: Real) -> Real {
-    const TWO_OVER_PI: Real = 2.0 / PI;
-    let ae = math::clamp(math::abs(alpha_e), 0.0, PI / 2.0);
-    -cn * (0.25 - 0.175 * (1.0 - ae * TWO_OVER_PI))
 }
 
 /// The derived constants of a Khan & Nahon surface at one deflection.
@@ -477,14 +428,14 @@ fn khan_nahon_coefficients(
     k: &AeroConstants,
     alpha: Real,
     delta: Real,
-) -> Coefficients {
+) -> (Coefficients, bool) {
     let s = kn_setup(p, k, delta);
     // Inclusive bounds: at exactly the stall angle the attached model holds, and the blend below
     // starts from the same value, so there is no jump there.
     if alpha >= s.stall_low && alpha <= s.stall_high {
-        return kn_low(p, k, &s, alpha);
+        return (kn_low(p, k, &s, alpha), false);
     }
-    kn_beyond_stall(p, k, &s, alpha)
+    (kn_beyond_stall(p, k, &s, alpha), true)
 }
 
 /// [`khan_nahon_coefficients`] outside the attached range: the transition blends, then the stall.
@@ -544,6 +495,10 @@ pub struct SurfaceForce {
     pub coefficients: Coefficients,
     /// Dynamic pressure q, Pa.
     pub dynamic_pressure: Real,
+    /// The lift model says the panel is stalled: for the spec model α_eff = α + δ·E outside
+    /// [αs−, αs+], for Khan & Nahon α outside its flap-shifted stall angles [αs−', αs+']. False
+    /// when the panel makes no force.
+    pub stalled: bool,
 }
 
 /// The force and moment of one panel.
@@ -639,7 +594,7 @@ pub(crate) fn surface_force_at(
 ) -> SurfaceForce {
     let v = flow.direction;
     let (vn, vf, alpha) = flow_angle(&v, &frame.normal, &frame.forward);
-    let coefficients = coefficients_with(p, k, alpha, delta);
+    let (coefficients, stalled) = coefficients_and_stall(p, k, alpha, delta);
     let q = flow.dynamic_pressure;
     let qs = q * p.area;
     let (force, torque) = panel_force(
@@ -657,6 +612,7 @@ pub(crate) fn surface_force_at(
         alpha: alpha.rad,
         coefficients,
         dynamic_pressure: q,
+        stalled,
     }
 }
 

@@ -22,16 +22,19 @@
 
 use alloc::format;
 use alloc::string::String;
-#[cfg(feature = "toml")]
-use alloc::string::ToString;
 use alloc::vec::Vec;
 use core::fmt;
 
-use crate::aero::{AeroParams, LiftModel, SurfaceFrame};
+use crate::aero::{AeroConstants, AeroParams, LiftModel, SurfaceFrame};
 use crate::atmosphere::Atmosphere;
 use crate::controls::{ControlAxis, FlapController, InputShaper};
 use crate::engine::{EngineDef, MAX_ENGINES};
 use crate::math::{self, Quat, Real, Vec3};
+pub use crate::panel::Panel;
+
+#[cfg(feature = "toml")]
+mod toml_io;
+use crate::panel::PanelLanes;
 use crate::wind::WindParams;
 
 /// Most panels (after mirroring) one aircraft may have.
@@ -49,7 +52,14 @@ pub const MAX_CONTROL_DEFLECTION_DEG: Real = 45.0;
 #[cfg_attr(feature = "serde", serde(rename_all = "snake_case"))]
 pub enum AirflowMode {
     /// Every surface sees the aircraft's airflow at the centre of mass (the original add-on).
+    ///
+    /// TOML: `"center_of_mass"`, the spelling of the `center_of_mass` field; `"centre_of_mass"`
+    /// is accepted on input too.
     #[default]
+    #[cfg_attr(
+        feature = "serde",
+        serde(rename = "center_of_mass", alias = "centre_of_mass")
+    )]
     CentreOfMass,
     /// Each surface adds its own motion ω × r: physical roll, pitch and yaw damping.
     PerSurface,
@@ -185,7 +195,9 @@ pub struct AircraftDef {
     /// Principal moments of inertia about the body X (pitch), Y (yaw) and Z (roll) axes through the
     /// centre of mass, kg·m².
     pub inertia: [Real; 3],
-    /// Centre of mass in the body frame, m.
+    /// Centre of mass in the body frame, m. TOML: `center_of_mass` (`centre_of_mass` is accepted
+    /// on input too).
+    #[cfg_attr(feature = "serde", serde(alias = "centre_of_mass"))]
     pub center_of_mass: [Real; 3],
     /// Which airflow each surface sees.
     pub airflow: AirflowMode,
@@ -429,31 +441,6 @@ impl ColliderDef {
     }
 }
 
-/// One panel ready to fly: a surface, or the mirrored twin of one.
-#[derive(Clone, Debug, PartialEq)]
-pub struct Panel {
-    /// Index of the [`SurfaceDef`] it comes from.
-    pub surface: usize,
-    /// True for the reflected twin.
-    pub mirrored: bool,
-    /// Panel centre in the body frame, m.
-    pub position: Vec3,
-    /// Panel centre relative to the centre of mass, body frame, m.
-    pub arm: Vec3,
-    /// Orientation in the body frame.
-    pub frame: SurfaceFrame,
-    /// Aerodynamic constants.
-    pub aero: AeroParams,
-    /// What drives the deflection.
-    pub axis: ControlAxis,
-    /// Half the chord along the forward direction, body frame, m (for the debug extent).
-    pub half_chord: Vec3,
-    /// Half the span along the span direction, body frame, m (for the debug extent).
-    pub half_span: Vec3,
-    /// The constants of `aero`'s lift model, computed once here rather than every tick.
-    pub(crate) constants: crate::aero::AeroConstants,
-}
-
 /// A validated aircraft: the definition plus everything precomputed for the tick.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Aircraft {
@@ -462,7 +449,7 @@ pub struct Aircraft {
     engine_mounts: Vec<Vec3>,
     center_of_mass: Vec3,
     max_deflection: Real,
-    lanes: Vec<crate::model::PanelLanes>,
+    lanes: Vec<PanelLanes>,
 }
 
 impl Aircraft {
@@ -486,9 +473,9 @@ impl Aircraft {
     pub fn max_deflection(&self) -> Real {
         self.max_deflection
     }
-    /// The panels' geometry in the tick's vector lanes, one entry per [`crate::model::LANES`]
+    /// The panels' geometry in the tick's vector lanes, one entry per `LANES`
     /// panels.
-    pub(crate) fn panel_lanes(&self) -> &[crate::model::PanelLanes] {
+    pub(crate) fn panel_lanes(&self) -> &[PanelLanes] {
         &self.lanes
     }
     /// Number of engines.
@@ -655,7 +642,7 @@ impl AircraftDef {
                     axis: sd.control_axis,
                     half_chord: frame.forward * (0.5 * sd.chord),
                     half_span: frame.span * (0.5 * sd.span),
-                    constants: crate::aero::AeroConstants::new(&aero),
+                    constants: AeroConstants::new(&aero),
                 });
             }
         }
@@ -679,36 +666,11 @@ impl AircraftDef {
         };
         Ok(Aircraft {
             def: self.clone(),
-            lanes: crate::model::PanelLanes::build(&panels),
+            lanes: PanelLanes::build(&panels),
             panels,
             engine_mounts,
             center_of_mass: com,
             max_deflection: math::rad(self.max_control_deflection_deg),
         })
     }
-
-    /// Parse a TOML definition. Omitted fields take their defaults; an unknown field is an error that
-    /// names it. The result is not yet validated: call [`AircraftDef::validate`].
-    #[cfg(feature = "toml")]
-    pub fn from_toml_str(text: &str) -> Result<Self, DefinitionError> {
-        toml::from_str(text).map_err(|e| {
-            let reason = e.message().to_string();
-            let path = toml_error_path(text, &e).unwrap_or_else(|| String::from("<toml>"));
-            DefinitionError::new(path, reason)
-        })
-    }
-
-    /// This definition as TOML.
-    #[cfg(feature = "toml")]
-    pub fn to_toml_string(&self) -> String {
-        toml::to_string(self).unwrap_or_default()
-    }
-}
-
-/// The `line N` location of a TOML error, for the error path.
-#[cfg(feature = "toml")]
-fn toml_error_path(text: &str, e: &toml::de::Error) -> Option<String> {
-    let span = e.span()?;
-    let line = text[..span.start.min(text.len())].matches('\n').count() + 1;
-    Some(format!("line {line}"))
 }

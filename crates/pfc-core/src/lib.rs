@@ -69,13 +69,15 @@
 //! | [`signals`] | instrument signals, SafeNum, wire encoding |
 //! | [`aircraft`] | the definition, its defaults and validation |
 //! | [`model`] | the tick |
+//! | [`frames`] | the attitude convention: heading, pitch, bank to an orientation |
+//! | [`trim`] | steady level flight: elevator, throttle and pitch attitude |
 //! | [`math`] | `Real`, vectors and the math shim |
 //!
 //! ## Pipeline order
 //!
-//! [`model::step`] runs, every tick: guards → controls → density and AGL → wind and airspeed →
-//! surfaces → fuselage drag → engines → angular damping → signals. The [`model`] module documents each
-//! stage (and which ones the code evaluates early because nothing before them feeds them).
+//! [`model::step`] runs, every tick: guards → controls → engines → density and AGL → wind and
+//! airspeed → airflow and surfaces → fuselage drag → angular damping → signals. The [`model`] module
+//! documents each stage.
 //!
 //! ## Frames and units
 //!
@@ -96,10 +98,15 @@ pub mod atmosphere;
 pub mod controls;
 pub mod damping;
 pub mod engine;
+pub mod frames;
 pub mod guards;
+mod lanes;
 pub mod math;
 pub mod model;
+mod panel;
 pub mod signals;
+mod state;
+pub mod trim;
 pub mod wind;
 
 /// The names most programs need.

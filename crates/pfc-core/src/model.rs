@@ -2,23 +2,25 @@
 //!
 //! # Pipeline order
 //!
-//! [`step`] runs these stages, in this order, every tick:
+//! [`step`] runs these stages, in this order, every tick, one private function each:
 //!
 //! 1. **Guards** ([`crate::guards`]): a NaN or absurd state resets the velocities and ends the tick;
 //!    a teleport spike is clamped to 600 m/s and 40 rad/s.
 //! 2. **Controls** ([`crate::controls`]): inputs clamped, optionally slew-limited, flap ramp.
-//! 3. **Environment**: smoothed AGL, air density ([`crate::atmosphere`]).
-//! 4. **Wind** ([`crate::wind`]): the steady wind (read at 2 Hz) plus gusts; airspeed = ground
+//! 3. **Engines** ([`crate::engine`]): RPM, then thrust along the nose at each mount.
+//! 4. **Environment**: smoothed AGL, air density ([`crate::atmosphere`]).
+//! 5. **Wind** ([`crate::wind`]): the steady wind (read at 2 Hz) plus gusts; airspeed = ground
 //!    velocity − wind, clamped to 400 m/s for the aerodynamics.
-//! 5. **Surfaces** ([`crate::aero`]), when the airspeed exceeds [`MIN_AERO_AIRSPEED`]: each panel's
-//!    force as an impulse `F·dt` at its world position, plus the Khan & Nahon pitching moments.
-//! 6. **Fuselage drag** ([`crate::damping::fuselage_drag`]) at the centre of mass.
-//! 7. **Engines** ([`crate::engine`]): RPM, then thrust along the nose at each mount.
+//! 6. **Airflow and surfaces** ([`crate::aero`]), when the airspeed exceeds [`MIN_AERO_AIRSPEED`]:
+//!    each panel's airflow, its force as an impulse `F·dt` at its world position, plus the Khan &
+//!    Nahon pitching moments.
+//! 7. **Fuselage drag** ([`crate::damping::fuselage_drag`]) at the centre of mass.
 //! 8. **Angular damping** ([`crate::damping`]): the multiplier for the angular velocity.
 //! 9. **Signals** ([`crate::signals`]): computed from this tick's state and sanitized.
 //!
-//! The engines depend only on the controls, so the code evaluates them right after stage 2, while the
-//! wind is still being assembled; that changes no number, only how busy the processor stays.
+//! The engines depend only on the controls, so they run right after them, while nothing else is
+//! pending; the wind, the surfaces and the drag do not depend on the engines, so this order gives
+//! the same numbers as running them after the fuselage drag.
 //!
 //! # Cost
 //!
@@ -29,7 +31,7 @@
 //! [`crate::aero::surface_force`] panel by panel, bit for bit (`tests/tick.rs` checks). The tick
 //! calls no libm function in ordinary flight: its trigonometry is [`crate::math`]'s polynomials.
 //!
-//! The caller then writes the guarded velocities back to its body when [`GuardReport`] says so,
+//! The caller then writes the guarded velocities back to its body when [`crate::guards::GuardReport`] says so,
 //! sets the damped angular velocity, applies the impulses and steps its physics. That is what
 //! `pfc-rapier` does; any other engine can do the same.
 //!
@@ -38,273 +40,46 @@
 //! World: +Y up, gravity −Y. Body: +X right, +Y up, −Z forward. Positions m, velocities m/s (the
 //! linear velocity is the centre of mass'), angular velocity rad/s in the world frame, impulses N·s.
 
-use alloc::vec::Vec;
-
-use crate::aero::{self, Coefficients};
-use crate::aircraft::{Aircraft, AirflowMode, Panel};
+use crate::aero;
+use crate::aircraft::{Aircraft, AircraftDef, AirflowMode};
 use crate::controls::{self, ControlInputs};
 use crate::damping;
-use crate::engine::{self, EngineCommand, EngineState};
-use crate::guards::{self, GuardReport};
+use crate::engine::{self, EngineCommand};
+use crate::guards;
+use crate::lanes::{LaneFlow, Mat3, TickFrame};
 use crate::math::{self, Quat, Real, Vec3};
+use crate::panel::LANES;
+use crate::signals::safe_num;
+use crate::wind::WeatherSource;
 
-/// A 3×3 matrix of [`Real`]: the body-to-world rotation of one tick.
-type Mat3 = nalgebra::Matrix3<Real>;
-use crate::signals::{Signals, safe_num};
-use crate::wind::{WeatherSource, WindState};
+pub use crate::state::{
+    BodyState, Environment, G_LOAD_SMOOTHING, GRAVITY, Impulse, Inputs, MIN_AERO_AIRSPEED,
+    MS_TO_KMH, Output, RPM_TO_DEG_PER_S, State, SurfaceDebug,
+};
 
-/// Below this airspeed no aerodynamic force is computed, m/s (docs/model.md §5).
-pub const MIN_AERO_AIRSPEED: Real = 1.0;
-/// Standard gravity used by the gLoad signal and by the worlds pfc builds, m/s².
-pub const GRAVITY: Real = 9.81;
-/// Smoothing factor of the gLoad signal per tick.
-pub const G_LOAD_SMOOTHING: Real = 0.1;
-/// m/s to km/h.
-pub const MS_TO_KMH: Real = 3.6;
-/// RPM to propeller degrees per second (360° per revolution / 60 s).
-pub const RPM_TO_DEG_PER_S: Real = 6.0;
-
-/// The rigid body as the physics engine sees it.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct BodyState {
-    /// World position of the body origin, m.
-    pub position: Vec3,
-    /// Orientation, body to world.
-    pub orientation: Quat,
-    /// Velocity of the centre of mass, world frame, m/s.
-    pub linear_velocity: Vec3,
-    /// Angular velocity, world frame, rad/s.
-    pub angular_velocity: Vec3,
-}
-
-impl Default for BodyState {
-    fn default() -> Self {
-        Self {
-            position: Vec3::zeros(),
-            orientation: Quat::identity(),
-            linear_velocity: Vec3::zeros(),
-            angular_velocity: Vec3::zeros(),
-        }
-    }
-}
-
-/// What the game or agent commands this tick.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Inputs {
-    /// Stick, pedals, throttle and flap lever.
-    pub controls: ControlInputs,
-    /// Hull health, 0 (wrecked) to 1 (undamaged): scales thrust.
-    pub hull_health: Real,
-    /// The aircraft is destroyed: no thrust, RPM snaps to 0.
-    pub destroyed: bool,
-    /// Bit `i` set: engine `i` has failed.
-    pub failed_engines: u32,
-}
-
-impl Default for Inputs {
-    fn default() -> Self {
-        Self {
-            controls: ControlInputs::default(),
-            hull_health: 1.0,
-            destroyed: false,
-            failed_engines: 0,
-        }
-    }
-}
-
-/// The surroundings the tick needs from the caller.
-pub struct Environment<'a> {
-    /// The steady-wind source.
-    pub weather: &'a mut dyn WeatherSource,
-    /// Height above the ground directly below the body origin, m (raw: the tick smooths it).
-    pub agl: Real,
-}
-
-/// One impulse to apply at a world point.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
-pub struct Impulse {
-    /// Impulse, N·s, world frame.
-    pub impulse: Vec3,
-    /// Where to apply it, world frame, m.
-    pub point: Vec3,
-}
-
-/// What one panel did this tick. Its extent (the corners a debug draw outlines) comes on demand from
-/// [`Output::panel_corners`], so that ticks nobody draws do not pay for it.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
-pub struct SurfaceDebug {
-    /// Angle of attack, deg.
-    pub alpha_deg: Real,
-    /// Control deflection, deg.
-    pub deflection_deg: Real,
-    /// Lift coefficient.
-    pub cl: Real,
-    /// Drag coefficient.
-    pub cd: Real,
-    /// Pitching-moment coefficient.
-    pub cm: Real,
-    /// Airspeed at the panel, m/s.
-    pub airspeed: Real,
-    /// Aerodynamic force, N, world frame.
-    pub force: Vec3,
-    /// Panel centre, world frame, m.
-    pub point: Vec3,
-}
-
-/// The per-aircraft state the model carries between ticks.
-#[derive(Clone, Debug, PartialEq)]
-pub struct State {
-    /// Simulation time, s.
-    pub time: Real,
-    /// Engines.
-    pub engines: Vec<EngineState>,
-    /// Inputs after shaping (what the surfaces and engines act on).
-    pub applied: ControlInputs,
-    /// Current flap angle, deg.
-    pub flap_angle_deg: Real,
-    /// Wind sampling and gust clock.
-    pub wind: WindState,
-    /// Smoothed AGL, m (`None` before the first tick).
-    pub agl_smoothed: Option<Real>,
-    /// Smoothed load factor, g.
-    pub g_load: Real,
-    /// Ground velocity at the previous tick, m/s.
-    pub prev_velocity: Option<Vec3>,
-    /// The last published signals.
-    pub signals: Signals,
-}
-
-impl State {
-    /// The state at rest: RPM 0, flaps up, gLoad 1.
-    pub fn new(aircraft: &Aircraft) -> Self {
-        let n = aircraft.engine_count();
-        Self {
-            time: 0.0,
-            engines: alloc::vec![EngineState::default(); n],
-            applied: ControlInputs::default(),
-            flap_angle_deg: 0.0,
-            wind: WindState::default(),
-            agl_smoothed: None,
-            g_load: 1.0,
-            prev_velocity: None,
-            signals: Signals::new(n),
-        }
-    }
-
-    /// The same, with a gust phase offset so that many aircraft do not gust in lockstep.
-    pub fn with_gust_seed(aircraft: &Aircraft, gust_seed: Real) -> Self {
-        let mut s = Self::new(aircraft);
-        s.wind.gust_seed = gust_seed;
-        s
-    }
-}
-
-/// Everything one tick produces. Allocate it once with [`Output::new`] and reuse it.
-#[derive(Clone, Debug, PartialEq)]
-pub struct Output {
-    /// One impulse per panel, then the fuselage drag, then one per engine. Zero where nothing acts.
-    pub impulses: Vec<Impulse>,
-    /// Sum of the pitching-moment couples times dt, N·m·s, world frame.
-    pub torque_impulse: Vec3,
-    /// The guarded linear velocity, m/s: write it back when `guard.velocity_changed()`.
-    pub linear_velocity: Vec3,
-    /// The guarded and damped angular velocity, rad/s: write it back every tick.
-    pub angular_velocity: Vec3,
-    /// The damping multiplier this tick applied to the angular velocity.
-    pub damping_multiplier: Real,
-    /// Total thrust, N.
-    pub thrust: Real,
-    /// Each engine's thrust, N.
-    pub engine_thrust: Vec<Real>,
-    /// Wind at the aircraft, m/s, world frame.
-    pub wind: Vec3,
-    /// Airspeed vector at the centre of mass (velocity relative to the air, clamped), m/s, world.
-    pub airspeed: Vec3,
-    /// Air density, kg/m³.
-    pub density: Real,
-    /// Sum of all aerodynamic forces (surfaces and fuselage), N, world frame.
-    pub aero_force: Vec3,
-    /// What the guards did.
-    pub guard: GuardReport,
-    /// Per-panel debug data, in the order of [`Aircraft::panels`].
-    pub surfaces: Vec<SurfaceDebug>,
-    /// The body orientation the last tick that ran used (body to world, renormalized by the guard).
-    pub orientation: Quat,
-    /// False when the tick was skipped by a guard reset.
-    pub ran: bool,
-}
-
-impl Output {
-    /// Buffers sized for `aircraft`.
-    pub fn new(aircraft: &Aircraft) -> Self {
-        let panels = aircraft.panels().len();
-        let engines = aircraft.engine_count();
-        Self {
-            impulses: alloc::vec![Impulse::default(); panels + 1 + engines],
-            torque_impulse: Vec3::zeros(),
-            linear_velocity: Vec3::zeros(),
-            angular_velocity: Vec3::zeros(),
-            damping_multiplier: 1.0,
-            thrust: 0.0,
-            engine_thrust: alloc::vec![0.0; engines],
-            wind: Vec3::zeros(),
-            airspeed: Vec3::zeros(),
-            density: 0.0,
-            aero_force: Vec3::zeros(),
-            guard: GuardReport::default(),
-            surfaces: alloc::vec![SurfaceDebug::default(); panels],
-            orientation: Quat::identity(),
-            ran: false,
-        }
-    }
-
-    /// The extent of panel `i` at the last tick's pose, world frame, m: the quad centre ± chord/2 ±
-    /// span/2, in outline order (docs/model.md §2.3). `aircraft` must be the one this output belongs to.
-    ///
-    /// ```
-    /// use pfc_core::aircraft::{AircraftDef, SurfaceDef};
-    /// use pfc_core::model::{step, BodyState, Environment, Inputs, Output, State};
-    /// use pfc_core::wind::ConstantWind;
-    /// use pfc_core::math::Vec3;
-    /// let mut def = AircraftDef::default();
-    /// def.surfaces.push(SurfaceDef { position: [4.0, 0.0, 0.0], chord: 1.5, span: 5.5, ..Default::default() });
-    /// let aircraft = def.validate().unwrap();
-    /// let (mut state, mut out) = (State::new(&aircraft), Output::new(&aircraft));
-    /// let body = BodyState { position: Vec3::new(0.0, 500.0, 0.0), ..Default::default() };
-    /// let mut calm = ConstantWind::calm();
-    /// let mut env = Environment { weather: &mut calm, agl: 500.0 };
-    /// step(&aircraft, &mut state, &body, &Inputs::default(), &mut env, 1.0 / 60.0, &mut out);
-    /// // Level: chord along −Z, span along +X, centred on the panel at (4, 500, 0).
-    /// let c = out.panel_corners(&aircraft, 0);
-    /// assert!((c[0] - Vec3::new(4.0 + 2.75, 500.0, -0.75)).norm() < 1e-5);
-    /// assert!((c[2] - Vec3::new(4.0 - 2.75, 500.0, 0.75)).norm() < 1e-5);
-    /// ```
-    pub fn panel_corners(&self, aircraft: &Aircraft, i: usize) -> [Vec3; 4] {
-        let p = &aircraft.panels()[i];
-        let point = self.surfaces[i].point;
-        let (hc, hs) = (
-            self.orientation * p.half_chord,
-            self.orientation * p.half_span,
-        );
-        [
-            point + hc + hs,
-            point + hc - hs,
-            point - hc - hs,
-            point - hc + hs,
-        ]
-    }
-
-    fn clear_forces(&mut self) {
-        for i in self.impulses.iter_mut() {
-            i.impulse = Vec3::zeros();
-        }
-        self.torque_impulse = Vec3::zeros();
-        self.aero_force = Vec3::zeros();
-        self.thrust = 0.0;
-        for t in self.engine_thrust.iter_mut() {
-            *t = 0.0;
-        }
-    }
+/// Recompute `state`'s signals for the body state `body` (after a teleport or a trim) without
+/// advancing anything else: a copy of the state runs one tick of `dt` s with the weather source
+/// frozen (the last steady wind sampled; calm if none was), at height above ground `agl` m, and
+/// only its [`crate::signals::Signals`] are kept. The engines, the wind and gust clocks, the smoothing and the time
+/// of `state` are untouched.
+pub fn refresh_signals(
+    aircraft: &Aircraft,
+    state: &mut State,
+    body: &BodyState,
+    inputs: &Inputs,
+    agl: Real,
+    dt: Real,
+) {
+    let mut copy = state.clone();
+    copy.wind.freeze_source();
+    let mut out = Output::new(aircraft);
+    let mut calm = crate::wind::ConstantWind::calm();
+    let mut env = Environment {
+        weather: &mut calm,
+        agl,
+    };
+    step(aircraft, &mut copy, body, inputs, &mut env, dt, &mut out);
+    state.signals = copy.signals;
 }
 
 /// Run the flight model for one tick of `dt` seconds. See the [module docs](self) for the order.
@@ -339,7 +114,62 @@ pub fn step(
     out: &mut Output,
 ) {
     let def = aircraft.def();
-    // 1. Guards.
+    let Some(tick) = guard(state, body, dt, out) else {
+        return;
+    };
+    let (applied, flap_rad) = shape_controls(def, state, &inputs.controls, tick.dt);
+    let mean_rpm = run_engines(aircraft, state, inputs, &applied, &tick, out);
+    let (agl, raw_agl, rho) = environment(def, state, env.agl, &tick, out);
+    let air = wind_and_airspeed(def, state, env.weather, raw_agl, &tick, out);
+    let (total, torque_body) = surfaces(aircraft, &applied, flap_rad, &tick, &air, rho, out);
+    fuselage_drag(aircraft, &tick, &air, rho, total, torque_body, out);
+    angular_damping(def, &tick, air.speed, out);
+    update_signals(
+        aircraft,
+        state,
+        &tick.position,
+        tick.rotation.matrix(),
+        tick.v,
+        air.body,
+        air.speed,
+        agl,
+        mean_rpm,
+        tick.dt,
+    );
+}
+
+/// The guarded body of one tick that runs.
+struct Tick {
+    /// Guarded linear velocity of the centre of mass, world, m/s.
+    v: Vec3,
+    /// Guarded angular velocity, world, rad/s.
+    w: Vec3,
+    /// Renormalized orientation, body to world.
+    q: Quat,
+    /// The same as a rotation matrix: half the arithmetic of a quaternion rotation, for the points,
+    /// the engine axis and the attitude signals.
+    rotation: nalgebra::Rotation3<Real>,
+    /// World position of the body origin, m.
+    position: Vec3,
+    /// Tick length, s (0 for a NaN or negative `dt`).
+    dt: Real,
+}
+
+/// The airspeed of one tick.
+struct Air {
+    /// Velocity relative to the air, clamped, world, m/s.
+    world: Vec3,
+    /// The same in the body frame, m/s.
+    body: Vec3,
+    /// Its length, m/s.
+    speed: Real,
+    /// World to body.
+    q_inv: Quat,
+}
+
+/// Stage 1, guards ([`guards::guard_body_oriented`]). `None` when a NaN or absurd state reset the
+/// velocities: the tick ends there with no force.
+fn guard(state: &mut State, body: &BodyState, dt: Real, out: &mut Output) -> Option<Tick> {
     let (v, w, orientation, guard) = guards::guard_body_oriented(
         &body.position,
         &body.orientation,
@@ -348,47 +178,72 @@ pub fn step(
     );
     out.guard = guard;
     out.linear_velocity = v;
+    out.guarded_angular_velocity = w;
     let Some(q) = orientation else {
         out.clear_forces();
         out.angular_velocity = Vec3::zeros();
+        out.guarded_angular_velocity = Vec3::zeros();
         out.damping_multiplier = 1.0;
         out.ran = false;
         state.prev_velocity = None;
-        return;
+        return None;
     };
     out.ran = true;
     out.orientation = q;
     let dt = if dt.is_finite() && dt > 0.0 { dt } else { 0.0 };
     state.time += dt;
-    let pos = body.position;
-    // Body to world as a matrix: half the arithmetic of a quaternion rotation, for the points, the
-    // engine axis and the attitude signals.
-    let rot = q.to_rotation_matrix();
+    Some(Tick {
+        v,
+        w,
+        q,
+        rotation: q.to_rotation_matrix(),
+        position: body.position,
+        dt,
+    })
+}
 
-    // 2. Controls.
-    let command = inputs.controls.clamped();
+/// Stage 2, controls: clamp, shape and ramp the flaps. Returns the applied inputs and the flap
+/// angle, rad.
+fn shape_controls(
+    def: &AircraftDef,
+    state: &mut State,
+    controls: &ControlInputs,
+    dt: Real,
+) -> (ControlInputs, Real) {
+    let command = controls.clamped();
     state.applied = def.input_shaper.step(&state.applied, &command, dt);
     state.flap_angle_deg = def
         .flaps
         .step(state.flap_angle_deg, state.applied.flaps, dt);
-    let flap_rad = math::rad(state.flap_angle_deg);
-    let applied = state.applied;
+    (state.applied, math::rad(state.flap_angle_deg))
+}
 
-    // 7. Engines.
+/// Stage 3, engines: RPM, then thrust along the nose at each mount. Returns the mean RPM.
+fn run_engines(
+    aircraft: &Aircraft,
+    state: &mut State,
+    inputs: &Inputs,
+    applied: &ControlInputs,
+    tick: &Tick,
+    out: &mut Output,
+) -> Real {
+    let def = aircraft.def();
     let cmd = EngineCommand {
         throttle: applied.throttle,
         hull_health: inputs.hull_health,
         destroyed: inputs.destroyed,
         failed: inputs.failed_engines,
     };
-    let tick = engine::step_engines(
+    let dt = tick.dt;
+    let engines = engine::step_engines(
         &def.engine,
         &mut state.engines,
         &cmd,
         dt,
         &mut out.engine_thrust,
     );
-    out.thrust = tick.thrust;
+    out.thrust = engines.thrust;
+    let rot = &tick.rotation;
     let nose = -rot.matrix().column(2);
     let engine_slots = out.impulses[aircraft.panels().len() + 1..].iter_mut();
     for ((mount, t), slot) in aircraft
@@ -399,51 +254,95 @@ pub fn step(
     {
         *slot = Impulse {
             impulse: nose * (*t * dt),
-            point: pos + rot * mount,
+            point: tick.position + rot * mount,
         };
     }
+    engines.mean_rpm
+}
 
-    // 3. Environment.
-    let raw_agl = if env.agl.is_finite() { env.agl } else { pos.y };
+/// Stage 4, environment: the smoothed AGL and the air density. Returns the smoothed AGL, the raw AGL
+/// (m) and the density (kg/m³).
+fn environment(
+    def: &AircraftDef,
+    state: &mut State,
+    env_agl: Real,
+    tick: &Tick,
+    out: &mut Output,
+) -> (Real, Real, Real) {
+    let pos = tick.position;
+    let raw_agl = if env_agl.is_finite() { env_agl } else { pos.y };
     let agl = match state.agl_smoothed {
         None => raw_agl,
         Some(prev) => {
-            let a = math::clamp(dt / def.alt_agl_smoothing_tau, 0.0, 1.0);
+            let a = math::clamp(tick.dt / def.alt_agl_smoothing_tau, 0.0, 1.0);
             prev + a * (raw_agl - prev)
         }
     };
     state.agl_smoothed = Some(agl);
     let rho = def.atmosphere.density(pos.y);
     out.density = rho;
+    (agl, raw_agl, rho)
+}
 
-    // 4. Wind and airspeed.
-    let wind = state
-        .wind
-        .step(&def.wind, env.weather, pos, raw_agl, state.time, dt);
+/// Stage 5, wind and airspeed: the wind at the aircraft, and airspeed = ground velocity − wind,
+/// clamped for the aerodynamics.
+fn wind_and_airspeed(
+    def: &AircraftDef,
+    state: &mut State,
+    weather: &mut dyn WeatherSource,
+    raw_agl: Real,
+    tick: &Tick,
+    out: &mut Output,
+) -> Air {
+    let wind = state.wind.step(
+        &def.wind,
+        weather,
+        tick.position,
+        raw_agl,
+        state.time,
+        tick.dt,
+    );
     out.wind = wind;
-    let (v_air, clamped) = guards::guard_airspeed(v - wind);
+    let (v_air, clamped) = guards::guard_airspeed(tick.v - wind);
     out.guard.airspeed_clamped = clamped;
     out.airspeed = v_air;
-    let airspeed = v_air.norm();
-    let q_inv = q.inverse();
-    let v_air_body = q_inv * v_air;
-    let com_world = pos + rot * aircraft.center_of_mass();
+    let q_inv = tick.q.inverse();
+    Air {
+        world: v_air,
+        body: q_inv * v_air,
+        speed: v_air.norm(),
+        q_inv,
+    }
+}
 
-    // 5. Surfaces, and 6. fuselage drag.
-    let aero_on = airspeed > MIN_AERO_AIRSPEED;
+/// Stage 6, airflow and surfaces: each panel's airflow, its force as an impulse `F·dt` at its world
+/// position, and its debug data. Returns the sum of the forces (world, N) and of the Khan & Nahon
+/// couples (body, N·m).
+fn surfaces(
+    aircraft: &Aircraft,
+    applied: &ControlInputs,
+    flap_rad: Real,
+    tick: &Tick,
+    air: &Air,
+    rho: Real,
+    out: &mut Output,
+) -> (Vec3, Vec3) {
+    let def = aircraft.def();
+    let aero_on = air.speed > MIN_AERO_AIRSPEED;
+    let v_air_body = air.body;
     // With centre-of-mass airflow every panel sees the same air: prepare it once.
     let shared = aero::PanelAirflow::new(v_air_body, rho);
     let per_surface = def.airflow == AirflowMode::PerSurface;
     let w_body = if per_surface {
-        q_inv * w
+        air.q_inv * tick.w
     } else {
         Vec3::zeros()
     };
     let frame = TickFrame {
-        rotation: q,
-        matrix: *rot.matrix(),
-        position: pos,
-        dt,
+        rotation: tick.q,
+        matrix: *tick.rotation.matrix(),
+        position: tick.position,
+        dt: tick.dt,
     };
     // Every lane starts with the shared airflow (none below MIN_AERO_AIRSPEED); with per-surface
     // airflow each batch fills in its own.
@@ -466,7 +365,7 @@ pub fn step(
         for (k, p) in batch.iter().enumerate() {
             deltas[k] = controls::deflection(
                 p.axis,
-                &applied,
+                applied,
                 aircraft.max_deflection(),
                 flap_rad,
                 p.mirrored,
@@ -507,47 +406,54 @@ pub fn step(
                 airspeed: shared_lanes.speed[k],
                 force,
                 point,
+                stalled: o.stalled[k],
             };
         }
     }
-    let drag = if aero_on {
-        damping::fuselage_drag(v_air, def.fuselage_drag_area, rho)
+    (total, torque_body)
+}
+
+/// Stage 7, fuselage drag ([`damping::fuselage_drag`]) at the centre of mass; then the tick's total
+/// aerodynamic force and couple.
+fn fuselage_drag(
+    aircraft: &Aircraft,
+    tick: &Tick,
+    air: &Air,
+    rho: Real,
+    mut total: Vec3,
+    torque_body: Vec3,
+    out: &mut Output,
+) {
+    let def = aircraft.def();
+    let dt = tick.dt;
+    let com_world = tick.position + tick.rotation * aircraft.center_of_mass();
+    let drag = if air.speed > MIN_AERO_AIRSPEED {
+        damping::fuselage_drag(air.world, def.fuselage_drag_area, rho)
     } else {
         Vec3::zeros()
     };
     total += drag;
-    out.impulses[n_panels] = Impulse {
+    out.impulses[aircraft.panels().len()] = Impulse {
         impulse: drag * dt,
         point: com_world,
     };
     // Only Khan & Nahon panels make a couple; rotating a zero vector gives zero.
     out.torque_impulse = if torque_body != Vec3::zeros() {
-        (q * torque_body) * dt
+        (tick.q * torque_body) * dt
     } else {
         Vec3::zeros()
     };
     out.aero_force = total;
-
-    // 8. Angular damping.
-    let k = damping::angular_damping_multiplier(def.angular_damping, airspeed, dt);
-    out.damping_multiplier = k;
-    out.angular_velocity = w * k;
-
-    // 9. Signals.
-    update_signals(
-        aircraft,
-        state,
-        &pos,
-        rot.matrix(),
-        v,
-        v_air_body,
-        airspeed,
-        agl,
-        tick.mean_rpm,
-        dt,
-    );
 }
 
+/// Stage 8, angular damping: the multiplier for the angular velocity.
+fn angular_damping(def: &AircraftDef, tick: &Tick, airspeed: Real, out: &mut Output) {
+    let k = damping::angular_damping_multiplier(def.angular_damping, airspeed, tick.dt);
+    out.damping_multiplier = k;
+    out.angular_velocity = tick.w * k;
+}
+
+/// Stage 9, signals: computed from this tick's state and sanitized.
 #[allow(clippy::too_many_arguments)]
 fn update_signals(
     aircraft: &Aircraft,
@@ -640,294 +546,4 @@ fn update_signals(
         },
         "a signal needed SafeNum: {s:?}"
     );
-}
-
-/// Panels the tick evaluates side by side: two rows of four `f32` vector lanes.
-pub(crate) const LANES: usize = 8;
-
-/// What the tick's panel lanes need of the body this tick.
-struct TickFrame {
-    /// Body to world (the force rotation, bit for bit the same as `rotation * force`).
-    rotation: Quat,
-    /// The same rotation as a matrix, for the points.
-    matrix: Mat3,
-    /// World position of the body origin, m.
-    position: Vec3,
-    /// Tick length, s.
-    dt: Real,
-}
-
-/// Up to [`LANES`] panels' geometry, component by component (a structure of arrays), built once by
-/// validation so that the tick runs the panels' shared arithmetic in vector registers: the flow's
-/// angle of attack, the forces and their rotation to the world, and the world points. Only the lift
-/// models, which branch, run one panel at a time.
-#[derive(Clone, Debug, Default, PartialEq)]
-pub(crate) struct PanelLanes {
-    normal: [[Real; LANES]; 3],
-    forward: [[Real; LANES]; 3],
-    span: [[Real; LANES]; 3],
-    position: [[Real; LANES]; 3],
-    arm: [[Real; LANES]; 3],
-    area: [Real; LANES],
-    chord: [Real; LANES],
-    /// The lane's panel uses the spec model, whose attached flow the lanes evaluate themselves.
-    spec: [bool; LANES],
-    /// The spec model's constants: a, α0, αs−, αs+, Cf, 1/(π·AR·e), k and E.
-    lift_slope: [Real; LANES],
-    zero_lift_aoa: [Real; LANES],
-    stall_low: [Real; LANES],
-    stall_high: [Real; LANES],
-    skin_friction: [Real; LANES],
-    induced: [Real; LANES],
-    post_stall_drag: [Real; LANES],
-    flap_fraction: [Real; LANES],
-}
-
-/// Each lane's airflow ([`aero::PanelAirflow`], component by component).
-#[derive(Clone, Copy, Default)]
-struct LaneFlow {
-    /// Unit direction.
-    v: [[Real; LANES]; 3],
-    /// Dynamic pressure, Pa.
-    q: [Real; LANES],
-    /// |v|, m/s.
-    speed: [Real; LANES],
-    /// The panel makes a force.
-    on: [bool; LANES],
-}
-
-impl LaneFlow {
-    fn set(&mut self, k: usize, f: &aero::PanelAirflow) {
-        for d in 0..3 {
-            self.v[d][k] = f.direction[d];
-        }
-        self.q[k] = f.dynamic_pressure;
-        self.speed[k] = f.speed;
-        self.on[k] = f.active;
-    }
-}
-
-/// What [`PanelLanes::evaluate`] gives back, lane by lane.
-#[derive(Default)]
-struct LaneOutput {
-    alpha: [Real; LANES],
-    cl: [Real; LANES],
-    cd: [Real; LANES],
-    cm: [Real; LANES],
-    /// Force, world frame, N.
-    force: [[Real; LANES]; 3],
-    /// Force times dt, N·s.
-    impulse: [[Real; LANES]; 3],
-    /// Couple, body frame, N·m.
-    torque: [[Real; LANES]; 3],
-    /// Panel centre, world frame, m.
-    point: [[Real; LANES]; 3],
-}
-
-/// `v` rotated by the unit quaternion `q`: nalgebra's `q * v`, written out so that it runs in vector
-/// lanes, operation for operation (the same bits).
-#[inline(always)]
-fn rotate(q: &Quat, v: &Vec3) -> [Real; 3] {
-    let (w, i, j, k) = (q.w, q.i, q.j, q.k);
-    let t = [
-        (j * v[2] - k * v[1]) * 2.0,
-        (k * v[0] - i * v[2]) * 2.0,
-        (i * v[1] - j * v[0]) * 2.0,
-    ];
-    let c = [
-        j * t[2] - k * t[1],
-        k * t[0] - i * t[2],
-        i * t[1] - j * t[0],
-    ];
-    [
-        t[0] * w + c[0] + v[0],
-        t[1] * w + c[1] + v[1],
-        t[2] * w + c[2] + v[2],
-    ]
-}
-
-impl PanelLanes {
-    /// The lanes of `panels`, [`LANES`] at a time; unused lanes of the last batch are zeros.
-    pub(crate) fn build(panels: &[Panel]) -> Vec<Self> {
-        panels
-            .chunks(LANES)
-            .map(|batch| {
-                let mut l = Self::default();
-                for (k, p) in batch.iter().enumerate() {
-                    for d in 0..3 {
-                        l.normal[d][k] = p.frame.normal[d];
-                        l.forward[d][k] = p.frame.forward[d];
-                        l.span[d][k] = p.frame.span[d];
-                        l.position[d][k] = p.position[d];
-                        l.arm[d][k] = p.arm[d];
-                    }
-                    let a = &p.aero;
-                    l.area[k] = a.area;
-                    l.chord[k] = a.chord;
-                    l.spec[k] = a.model == aero::LiftModel::Spec;
-                    l.lift_slope[k] = a.lift_slope;
-                    l.zero_lift_aoa[k] = a.zero_lift_aoa;
-                    l.stall_low[k] = a.stall_low;
-                    l.stall_high[k] = a.stall_high;
-                    l.skin_friction[k] = a.skin_friction;
-                    l.induced[k] = p.constants.induced;
-                    l.post_stall_drag[k] = a.post_stall_drag;
-                    l.flap_fraction[k] = a.flap_fraction;
-                }
-                l
-            })
-            .collect()
-    }
-
-    /// The first `n` lanes' airflow v + ω × r (`v`, `w` in the body frame), limited by
-    /// [`guards::guard_airspeed`] and prepared as [`aero::PanelAirflow::new`] does, into `flow`, side by
-    /// side, with the same bits; the other lanes get none. False when some |v + ω × r|² overflowed,
-    /// which the guard measures another way: then `flow` is to be redone one panel at a time.
-    #[inline]
-    fn per_surface_flows(
-        &self,
-        n: usize,
-        v: &Vec3,
-        w: &Vec3,
-        rho: Real,
-        flow: &mut LaneFlow,
-    ) -> bool {
-        const MAX_SQ: Real = guards::MAX_AIRSPEED * guards::MAX_AIRSPEED;
-        const MIN_SQ: Real = aero::MIN_SURFACE_AIRSPEED * aero::MIN_SURFACE_AIRSPEED;
-        let [ax, ay, az] = &self.arm;
-        let mut measured = true;
-        for (k, ((ax, ay), az)) in ax.iter().zip(ay).zip(az).enumerate() {
-            // v + ω × r, component by component as nalgebra's cross product.
-            let f = [
-                v.x + (w.y * az - w.z * ay),
-                v.y + (w.z * ax - w.x * az),
-                v.z + (w.x * ay - w.y * ax),
-            ];
-            // guards::clamp_length.
-            let sq = f[0] * f[0] + f[1] * f[1] + f[2] * f[2];
-            let over = sq > MAX_SQ;
-            measured &= !over | sq.is_finite();
-            let scale = guards::MAX_AIRSPEED / math::sqrt(sq);
-            let g = [
-                if over { f[0] * scale } else { f[0] },
-                if over { f[1] * scale } else { f[1] },
-                if over { f[2] * scale } else { f[2] },
-            ];
-            // aero::PanelAirflow::new.
-            let speed_sq = g[0] * g[0] + g[1] * g[1] + g[2] * g[2];
-            let on = (speed_sq >= MIN_SQ) & (k < n);
-            let speed = math::sqrt(speed_sq);
-            let inv = 1.0 / speed;
-            for (lane, g) in flow.v.iter_mut().zip(g) {
-                lane[k] = if on { g * inv } else { 0.0 };
-            }
-            flow.q[k] = if on { 0.5 * rho * speed_sq } else { 0.0 };
-            flow.speed[k] = if on { speed } else { 0.0 };
-            flow.on[k] = on;
-        }
-        measured
-    }
-
-    /// The forces of `batch` (the panels these lanes were built from) in `flow` at deflections
-    /// `deltas`: the same numbers as [`aero::surface_force`] panel by panel, bit for bit.
-    #[inline]
-    fn evaluate(
-        &self,
-        batch: &[Panel],
-        flow: &LaneFlow,
-        deltas: &[Real; LANES],
-        frame: &TickFrame,
-    ) -> LaneOutput {
-        let lane = |a: &[[Real; LANES]; 3], k: usize| Vec3::new(a[0][k], a[1][k], a[2][k]);
-        // The angle of attack of every lane.
-        let mut vn = [0.0; LANES];
-        let mut vf = [0.0; LANES];
-        let mut alpha = [aero::Angle::default(); LANES];
-        let mut from_parts = [false; LANES];
-        for k in 0..LANES {
-            (vn[k], vf[k], alpha[k], from_parts[k]) = aero::flow_angle_parts(
-                &lane(&flow.v, k),
-                &lane(&self.normal, k),
-                &lane(&self.forward, k),
-            );
-        }
-        // The spec model in attached flow, in every lane (the lanes it does not hold for are redone
-        // below).
-        let mut o = LaneOutput::default();
-        let mut done = [false; LANES];
-        for k in 0..LANES {
-            let delta = math::clamp(deltas[k], -aero::MAX_DEFLECTION, aero::MAX_DEFLECTION);
-            let a_eff = aero::spec_effective_angle(alpha[k], delta * self.flap_fraction[k]);
-            let a = a_eff.rad;
-            let cl = aero::spec_linear_lift(self.lift_slope[k], self.zero_lift_aoa[k], a);
-            let cd = aero::spec_drag(
-                self.skin_friction[k],
-                self.induced[k],
-                self.post_stall_drag[k],
-                cl,
-                a_eff.sin,
-            );
-            // `&`, not `&&`: no branch in a vector lane.
-            let attached = (a >= self.stall_low[k]) & (a <= self.stall_high[k]);
-            done[k] = flow.on[k] & self.spec[k] & from_parts[k] & attached;
-            o.alpha[k] = if done[k] { alpha[k].rad } else { 0.0 };
-            o.cl[k] = if done[k] { cl } else { 0.0 };
-            o.cd[k] = if done[k] { cd } else { 0.0 };
-        }
-        // Everything else (Khan & Nahon, the stall), one panel at a time.
-        for (k, p) in batch.iter().enumerate() {
-            if flow.on[k] && !done[k] {
-                let a = if from_parts[k] {
-                    alpha[k]
-                } else {
-                    alpha[k].exact()
-                };
-                let c = aero::coefficients_with(&p.aero, &p.constants, a, deltas[k]);
-                (o.alpha[k], o.cl[k], o.cd[k], o.cm[k]) = (alpha[k].rad, c.cl, c.cd, c.cm);
-            }
-        }
-        // Forces, their rotation to the world, and the world points.
-        let m = &frame.matrix;
-        let (m0, m1, m2) = (m.row(0), m.row(1), m.row(2));
-        let (pos, q, dt) = (frame.position, &frame.rotation, frame.dt);
-        for k in 0..LANES {
-            let c = Coefficients {
-                cl: o.cl[k],
-                cd: o.cd[k],
-                cm: o.cm[k],
-            };
-            let qs = flow.q[k] * self.area[k];
-            let (f, t) = aero::panel_force(
-                &lane(&flow.v, k),
-                &lane(&self.normal, k),
-                &lane(&self.span, k),
-                (vn[k], vf[k]),
-                &c,
-                qs,
-                self.chord[k],
-            );
-            let fw = rotate(q, &f);
-            let on = flow.on[k];
-            let fw = [
-                if on { fw[0] } else { 0.0 },
-                if on { fw[1] } else { 0.0 },
-                if on { fw[2] } else { 0.0 },
-            ];
-            (o.force[0][k], o.force[1][k], o.force[2][k]) = (fw[0], fw[1], fw[2]);
-            (o.impulse[0][k], o.impulse[1][k], o.impulse[2][k]) =
-                (fw[0] * dt, fw[1] * dt, fw[2] * dt);
-            o.torque[0][k] = if on { t[0] } else { 0.0 };
-            o.torque[1][k] = if on { t[1] } else { 0.0 };
-            o.torque[2][k] = if on { t[2] } else { 0.0 };
-            let (x, y, z) = (
-                self.position[0][k],
-                self.position[1][k],
-                self.position[2][k],
-            );
-            o.point[0][k] = pos.x + (m0[0] * x + m0[1] * y + m0[2] * z);
-            o.point[1][k] = pos.y + (m1[0] * x + m1[1] * y + m1[2] * z);
-            o.point[2][k] = pos.z + (m2[0] * x + m2[1] * y + m2[2] * z);
-        }
-        o
-    }
 }

@@ -39,10 +39,11 @@
 use std::sync::Arc;
 
 use pfc_core::aircraft::Aircraft;
-use pfc_core::guards::{MAX_ANGULAR_SPEED, ResetReason, clamp_length};
+use pfc_core::guards::ResetReason;
 use pfc_core::math::{Real, Vec3};
 use pfc_core::model::{self, Environment, Inputs, Output, State};
 use pfc_core::signals::Signals;
+use pfc_core::trim::Trim;
 use rapier3d::math::{Pose, Vector};
 use rapier3d::prelude::{RigidBody, RigidBodyHandle, RigidBodySet};
 
@@ -171,14 +172,26 @@ impl FlightBody {
         }
     }
 
+    /// Put this flight model in the steady state of trim `t`: every engine at the trim RPM, the
+    /// trim's controls as the inputs and as already applied (the input shaper starts at them, not
+    /// at zero), flaps up, the smoothed signals restarted ([`FlightBody::restart_smoothing`]).
+    /// The other inputs (health, failures) are kept.
+    ///
+    /// A model left at [`FlightBody::new`]'s rest state, RPM 0, on a body given the trim's
+    /// velocity has no thrust until its engines spool up: the trainer sank 10 m into an
+    /// oscillation. Give the rigid body [`crate::scene::trimmed_body_state`] too.
+    pub fn settle_trimmed(&mut self, t: &Trim) {
+        let controls = t.controls();
+        self.inputs.controls = controls;
+        self.state_mut().settle_trimmed(t.rpm, controls, 0.0);
+        self.restart_smoothing();
+    }
+
     /// Forget the smoothed AGL and gLoad and the previous velocity, so that a jump of the body
     /// (a teleport, a re-trim) does not show up as a spike in the `altitudeAGL` and `gLoad`
     /// signals.
     pub fn restart_smoothing(&mut self) {
-        let state = &mut self.state;
-        state.agl_smoothed = None;
-        state.prev_velocity = None;
-        state.g_load = 1.0;
+        self.state.restart_smoothing();
     }
 
     /// Run one tick of `dt` seconds on the body and apply its impulses (see the [module](self)
@@ -227,8 +240,7 @@ impl FlightBody {
         }
         if out.guard.velocity_changed() {
             body.set_linvel(convert::to_rapier_vec(out.linear_velocity), true);
-            let (w, _) = clamp_length(state.angular_velocity, MAX_ANGULAR_SPEED);
-            body.set_angvel(convert::to_rapier_vec(w), true);
+            body.set_angvel(convert::to_rapier_vec(out.guarded_angular_velocity), true);
         }
         self.last_good_pose = Some(*body.position());
         // 3. The wind was sampled by the core. 4. and 5. Impulses at their points (exact zeros, e.g.

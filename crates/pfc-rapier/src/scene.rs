@@ -164,30 +164,6 @@ pub fn trimmed_body_state(position: Vec3, heading_deg: Real, t: &Trim) -> BodySt
     }
 }
 
-// `settle_trimmed` lives here rather than in `body.rs`: `trim` still imports from `world`, which
-// imports `body`, so `body` importing `Trim` would close an import cycle.
-impl FlightBody {
-    /// Put this flight model in the steady state of trim `t`: every engine at the trim RPM, the
-    /// trim's controls as the inputs and as already applied (the input shaper starts at them, not
-    /// at zero), flaps up, the smoothed signals restarted ([`FlightBody::restart_smoothing`]).
-    /// The other inputs (health, failures) are kept.
-    ///
-    /// A model left at [`FlightBody::new`]'s rest state, RPM 0, on a body given the trim's
-    /// velocity has no thrust until its engines spool up: the trainer sank 10 m into an
-    /// oscillation. Give the rigid body [`trimmed_body_state`] too.
-    pub fn settle_trimmed(&mut self, t: &Trim) {
-        let controls = t.controls();
-        self.inputs.controls = controls;
-        let state = self.state_mut();
-        for e in state.engines.iter_mut() {
-            e.rpm = t.rpm;
-        }
-        state.applied = controls;
-        state.flap_angle_deg = 0.0;
-        self.restart_smoothing();
-    }
-}
-
 /// Insert the body of `aircraft` at `spawn` from `builder` (dynamic, or kinematic on a replica)
 /// and its colliders, with the mass computed: the one place that builds an aircraft body.
 pub(crate) fn insert_body(
@@ -256,9 +232,7 @@ pub(crate) fn start_flight(
     let mut flight = FlightBody::with_gust_seed(handle, aircraft, seed);
     flight.inputs = spawn.inputs;
     if let Some(rpm) = spawn.engine_rpm {
-        for e in flight.state_mut().engines.iter_mut() {
-            e.rpm = rpm;
-        }
+        flight.state_mut().set_engine_rpm(rpm);
     }
     flight
 }

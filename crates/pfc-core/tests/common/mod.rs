@@ -1,9 +1,10 @@
-//! Helpers shared by the integration tests: tolerance checks, airflow at a given angle of attack and
-//! a small reference aircraft.
+//! Helpers shared by the integration tests (and, through `#[path]`, by `benches/core_bench.rs`):
+//! tolerance checks, airflow at a given angle of attack and small reference aircraft.
 //!
 //! Each test binary uses a different subset, so unused helpers are expected here.
 #![allow(dead_code)]
 
+use pfc_core::aero::LiftModel;
 use pfc_core::aircraft::{Aircraft, AircraftDef, SurfaceDef};
 use pfc_core::controls::ControlAxis;
 use pfc_core::math::{Real, Vec3};
@@ -93,6 +94,61 @@ pub fn light_aircraft() -> Aircraft {
         .expect("the reference aircraft validates")
 }
 
+/// The aircraft `benches/core_bench.rs` times: eight panels, one full lane batch of the tick (wing,
+/// aileron and a Khan & Nahon elevator, mirrored: 6; a fin and a ventral fin), one engine.
+pub fn eight_panel_aircraft() -> Aircraft {
+    let fin = |name: &str, y: f32, axis| SurfaceDef {
+        name: name.into(),
+        position: [0.0, y, 4.6],
+        rotation_deg: [0.0, 0.0, -90.0],
+        mirror: false,
+        chord: 1.1,
+        span: 1.2,
+        flap_fraction: 0.35,
+        control_axis: axis,
+        ..Default::default()
+    };
+    let def = AircraftDef {
+        surfaces: vec![
+            SurfaceDef {
+                name: "wing".into(),
+                position: [2.2, 0.0, 0.0],
+                chord: 1.5,
+                span: 4.0,
+                aspect_ratio_override: 7.3,
+                ..Default::default()
+            },
+            SurfaceDef {
+                name: "aileron".into(),
+                position: [4.8, 0.0, 0.0],
+                chord: 1.5,
+                span: 1.2,
+                flap_fraction: 0.25,
+                aspect_ratio_override: 7.3,
+                control_axis: ControlAxis::Aileron,
+                ..Default::default()
+            },
+            SurfaceDef {
+                name: "elevator".into(),
+                position: [0.9, 0.0, 4.5],
+                chord: 1.0,
+                span: 1.8,
+                flap_fraction: 0.4,
+                control_axis: ControlAxis::Elevator,
+                lift_model: LiftModel::KhanNahon,
+                ..Default::default()
+            },
+            fin("fin", 0.8, ControlAxis::Rudder),
+            fin("ventral", -0.4, ControlAxis::None),
+        ],
+        ..Default::default()
+    };
+    let a = def.validate().expect("the bench aircraft validates");
+    assert_eq!(a.panels().len(), 8);
+    assert_eq!(a.engine_count(), 1);
+    a
+}
+
 /// One tick of `aircraft` from a fresh state, with the given weather source and AGL.
 pub fn one_tick(
     aircraft: &Aircraft,
@@ -137,4 +193,46 @@ pub fn level_body(speed: Real, alpha: Real) -> BodyState {
         linear_velocity: flow_at(alpha, speed),
         ..Default::default()
     }
+}
+
+/// Whether one tick flags the single panel of `surface` as stalled (`SurfaceDebug::stalled`), with
+/// the body pitched up by `alpha_deg` while it flies level at 50 m/s (so the panel's angle of attack
+/// is `alpha_deg` plus its incidence) and the pitch input `pitch` (the elevator deflects
+/// `-pitch · 25°`).
+pub fn stalled_in_tick(surface: SurfaceDef, alpha_deg: Real, pitch: Real) -> bool {
+    let def = AircraftDef {
+        surfaces: vec![surface],
+        ..Default::default()
+    };
+    let aircraft = def.validate().unwrap();
+    let (mut state, mut out) = (State::new(&aircraft), Output::new(&aircraft));
+    let body = BodyState {
+        position: Vec3::new(0.0, 1000.0, 0.0),
+        orientation: pfc_core::math::Quat::from_axis_angle(&Vec3::x_axis(), alpha_deg.to_radians()),
+        linear_velocity: Vec3::new(0.0, 0.0, -50.0),
+        angular_velocity: Vec3::zeros(),
+    };
+    let inputs = Inputs {
+        controls: pfc_core::controls::ControlInputs {
+            pitch,
+            ..Default::default()
+        },
+        ..Default::default()
+    };
+    let mut calm = ConstantWind::calm();
+    let mut env = Environment {
+        weather: &mut calm,
+        agl: 1000.0,
+    };
+    step(
+        &aircraft,
+        &mut state,
+        &body,
+        &inputs,
+        &mut env,
+        1.0 / 120.0,
+        &mut out,
+    );
+    assert_eq!(out.surfaces.len(), 1);
+    out.surfaces[0].stalled
 }

@@ -5,8 +5,7 @@ use std::sync::Arc;
 
 use pfc_core::aircraft::{Aircraft, ColliderKind};
 use pfc_core::math::{Real, Vec3};
-use pfc_core::model::{self, BodyState, Environment, Output};
-use pfc_core::wind::ConstantWind;
+use pfc_core::model::{self, BodyState};
 use rapier3d::prelude::*;
 
 use super::config::Role;
@@ -175,23 +174,9 @@ impl World {
         let body = self.body_state(id)?;
         let agl = self.height_above_ground(body.position);
         let dt = self.integration_parameters.dt;
-        let flight = self.flight(id)?;
-        let aircraft = flight.aircraft().clone();
-        let inputs = flight.inputs;
-        let mut state = flight.state().clone();
-        // Keep the last sampled steady wind: no weather sample in this tick.
-        state.wind.sampled = true;
-        state.wind.timer = Real::MAX;
-        let mut out = Output::new(&aircraft);
-        let mut calm = ConstantWind::calm();
-        let mut env = Environment {
-            weather: &mut calm,
-            agl,
-        };
-        model::step(
-            &aircraft, &mut state, &body, &inputs, &mut env, dt, &mut out,
-        );
-        self.flight_mut(id)?.state_mut().signals = state.signals;
+        let flight = self.flight_mut(id)?;
+        let (aircraft, inputs) = (flight.aircraft().clone(), flight.inputs);
+        model::refresh_signals(&aircraft, flight.state_mut(), &body, &inputs, agl, dt);
         Ok(())
     }
 

@@ -52,27 +52,7 @@ impl AircraftPose {
     }
 }
 
-/// The orientation with the given heading, pitch and bank, deg.
-pub fn attitude(heading_deg: Real, pitch_deg: Real, bank_deg: Real) -> Quat {
-    Quat::from_axis_angle(&Vec3::y_axis(), -math::rad(heading_deg))
-        * Quat::from_axis_angle(&Vec3::x_axis(), math::rad(pitch_deg))
-        * Quat::from_axis_angle(&Vec3::z_axis(), -math::rad(bank_deg))
-}
-
-/// The heading of an orientation, deg in [0, 360): 0 along −Z, 90 along +X (the `heading`
-/// signal's convention; 0 when the nose points straight up or down).
-pub fn heading_deg(orientation: Quat) -> Real {
-    let f = orientation * -Vec3::z();
-    if f.x * f.x + f.z * f.z < HEADING_UNDEFINED_HORIZONTAL_SQ {
-        0.0
-    } else {
-        math::wrap_360(math::deg(math::atan2(f.x, -f.z)))
-    }
-}
-
-/// Below this squared horizontal length of the unit nose vector the heading is undefined (the
-/// nose within a microradian of vertical) and reads as 0.
-const HEADING_UNDEFINED_HORIZONTAL_SQ: Real = 1.0e-12;
+pub use pfc_core::frames::{attitude, heading_deg};
 
 /// Everything about a new aircraft: pose, velocities, gust seed, inputs and engine state.
 #[derive(Clone, Copy, Debug, PartialEq)]
