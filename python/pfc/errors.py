@@ -83,7 +83,10 @@ class ShapeError(ArgumentError):
 
 
 class AircraftIndexError(ArgumentError, IndexError):
-    """No aircraft with that index in this simulation (``argument`` is ``"aircraft"``)."""
+    """No aircraft with that index.
+
+    ``argument`` is ``"aircraft"`` (a ``Sim``'s argument) or ``"indices"`` (a ``Fleet``'s).
+    """
 
 
 class WindError(PfcError, ValueError):

@@ -61,6 +61,8 @@ pub(crate) enum Error {
     },
     /// An aircraft index out of range.
     AircraftIndex {
+        /// The argument that named it: `aircraft` (a `Sim`) or `indices` (a `Fleet`).
+        argument: &'static str,
         /// The index given.
         index: i64,
         /// How many aircraft there are, when known.
@@ -144,12 +146,24 @@ impl Error {
                 expected,
                 got,
             } => format!("{argument}: expected {expected}, got {got}"),
-            Error::AircraftIndex { index, count } => match count {
-                Some(n) => format!(
-                    "aircraft: no aircraft with index {index}; this simulation has {n} \
-                     (indices 0..{n})"
+            Error::AircraftIndex {
+                argument,
+                index,
+                count,
+            } => match count {
+                Some(0) => format!(
+                    "{argument}: no aircraft with index {index}; this simulation has 0 aircraft"
                 ),
-                None => format!("aircraft: no aircraft with index {index}"),
+                Some(1) => format!(
+                    "{argument}: no aircraft with index {index}; this simulation has 1 aircraft \
+                     (index 0)"
+                ),
+                Some(n) => format!(
+                    "{argument}: no aircraft with index {index}; this simulation has {n} \
+                     aircraft (valid indices 0..={})",
+                    n - 1
+                ),
+                None => format!("{argument}: no aircraft with index {index}"),
             },
             Error::Wind { reason } => format!("wind: {reason}"),
             Error::Snapshot { reason } => format!("snapshot: {reason}"),
@@ -195,6 +209,7 @@ impl From<pfc_rapier::Error> for Error {
                 reason: format!("no level flight at {airspeed_ms} m/s: {reason}"),
             },
             R::UnknownAircraft(id) => Error::AircraftIndex {
+                argument: "aircraft",
                 index: i64::from(id.0),
                 count: None,
             },
@@ -293,6 +308,7 @@ impl Error {
             Error::argument("", ""),
             Error::shape("", "", ""),
             Error::AircraftIndex {
+                argument: "aircraft",
                 index: 0,
                 count: None,
             },
@@ -330,8 +346,8 @@ impl Error {
                 ("expected", expected.into_pyobject(py)?.into_any()),
                 ("got", got.into_pyobject(py)?.into_any()),
             ],
-            Error::AircraftIndex { .. } => {
-                vec![("argument", "aircraft".into_pyobject(py)?.into_any())]
+            Error::AircraftIndex { argument, .. } => {
+                vec![("argument", argument.into_pyobject(py)?.into_any())]
             }
             Error::Wind { .. }
             | Error::Snapshot { .. }

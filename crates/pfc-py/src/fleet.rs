@@ -175,16 +175,26 @@ impl Fleet {
     }
 
     /// Copy the controls array into `out` (the steps run without the interpreter, while Python
-    /// threads may write to the array), checked finite unless `checked`.
+    /// threads may write to the array), checked finite unless `checked`, and clamped to the
+    /// controls' ranges in both: the array then reads back the commands in force.
     fn copy_controls(&self, py: Python<'_>, out: &mut Vec<f32>, checked: bool) -> Result<()> {
-        let c = self.controls.bind(py).readonly();
+        let arr = self.controls.bind(py);
         out.clear();
-        match c.as_slice() {
-            Ok(s) => out.extend_from_slice(s),
-            Err(_) => out.extend(c.as_array().iter().copied()),
+        {
+            let c = arr.readonly();
+            match c.as_slice() {
+                Ok(s) => out.extend_from_slice(s),
+                Err(_) => out.extend(c.as_array().iter().copied()),
+            }
         }
         if !checked {
             arrays::check_finite("controls", out, CTRL)?;
+        }
+        if flight::clamp_control_rows(out) {
+            let mut rw = arr.readwrite();
+            for (dst, src) in rw.as_array_mut().iter_mut().zip(out.iter()) {
+                *dst = *src;
+            }
         }
         Ok(())
     }
@@ -208,6 +218,7 @@ impl Fleet {
                     Ok(i as usize)
                 } else {
                     Err(Error::AircraftIndex {
+                        argument: "indices",
                         index: i,
                         count: Some(self.n),
                     })
@@ -437,6 +448,7 @@ impl Fleet {
                 let spawn = self.spawn(i);
                 let (world, id) =
                     Self::locate(self.chunks.get_mut(), i).ok_or(Error::AircraftIndex {
+                        argument: "indices",
                         index: i as i64,
                         count: Some(self.n),
                     })?;
@@ -502,6 +514,7 @@ impl Fleet {
                 };
                 let (world, id) =
                     Self::locate(self.chunks.get_mut(), i).ok_or(Error::AircraftIndex {
+                        argument: "indices",
                         index: i as i64,
                         count: Some(self.n),
                     })?;

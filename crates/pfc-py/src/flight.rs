@@ -134,7 +134,8 @@ pub(crate) struct ControlArgs {
 }
 
 impl ControlArgs {
-    /// `current` with the given values replaced; each must be finite (the core clamps the range).
+    /// `current` with the given values replaced; each must be finite. The caller
+    /// stores them [`ControlInputs::clamped`], so they read back as the values in force.
     pub(crate) fn over(&self, current: ControlInputs) -> Result<ControlInputs> {
         let pick = |name: &str, v: Option<f64>, old: Real| -> Result<Real> {
             v.map_or(Ok(old), |v| arrays::finite(name, v))
@@ -147,6 +148,29 @@ impl ControlArgs {
             flaps: pick("flaps", self.flaps, current.flaps)?,
         })
     }
+}
+
+/// Clamp rows of `[pitch, roll, yaw, throttle, flaps]` (a Fleet's controls array) to the ranges
+/// of [`ControlInputs::clamped`], in place: what the core will use. Returns whether any value
+/// changed. The values must be finite (the callers check first), so NaN never reaches here.
+pub(crate) fn clamp_control_rows(values: &mut [f32]) -> bool {
+    let mut changed = false;
+    for row in values.chunks_exact_mut(5) {
+        let c = ControlInputs {
+            pitch: row[0],
+            roll: row[1],
+            yaw: row[2],
+            throttle: row[3],
+            flaps: row[4],
+        }
+        .clamped();
+        let clamped = [c.pitch, c.roll, c.yaw, c.throttle, c.flaps];
+        if clamped != *row {
+            row.copy_from_slice(&clamped);
+            changed = true;
+        }
+    }
+    changed
 }
 
 /// The controls as a dict.

@@ -62,6 +62,7 @@ impl Sim {
             Ok(AircraftId(aircraft as u32))
         } else {
             Err(Error::AircraftIndex {
+                argument: "aircraft",
                 index: aircraft,
                 count: Some(n),
             })
@@ -302,7 +303,8 @@ impl Sim {
         self.world.get().steps()
     }
 
-    /// Set the controls of one aircraft; omitted ones keep their value.
+    /// Set the controls of one aircraft, clamped to their ranges (pitch, roll, yaw to [-1, 1],
+    /// throttle and flaps to [0, 1]); omitted ones keep their value.
     #[pyo3(signature = (*, pitch=None, roll=None, yaw=None, throttle=None, flaps=None, aircraft=0))]
     fn set_controls(
         &mut self,
@@ -324,7 +326,9 @@ impl Sim {
             };
             let world = self.world.get_mut();
             let c = args.over(world.inputs(id)?.controls)?;
-            world.set_controls(id, c)?;
+            // Stored clamped: `controls` reads back what the core flies (the core clamps again,
+            // which changes nothing, so the numbers are the same as storing them raw).
+            world.set_controls(id, c.clamped())?;
             Ok(())
         })?)
     }
