@@ -26,3 +26,23 @@ pub use pfc_rapier as rapier;
 #[cfg(doctest)]
 #[doc = include_str!("../README.md")]
 pub struct ReadmeDoctests;
+
+/// The Rust examples of `docs/model.md`, run as doctests.
+#[cfg(doctest)]
+#[doc = include_str!("../docs/model.md")]
+pub struct ModelDocDoctests;
+
+/// The Rust examples of `docs/reference.md`, run as doctests.
+#[cfg(doctest)]
+#[doc = include_str!("../docs/reference.md")]
+pub struct ReferenceDocDoctests;
+
+/// The Rust examples of `docs/python.md` (its Python blocks run in `tests/python/test_docs.py`).
+#[cfg(doctest)]
+#[doc = include_str!("../docs/python.md")]
+pub struct PythonDocDoctests;
+
+/// The Rust examples of `docs/benchmarks.md`, run as doctests.
+#[cfg(doctest)]
+#[doc = include_str!("../docs/benchmarks.md")]
+pub struct BenchmarksDocDoctests;
