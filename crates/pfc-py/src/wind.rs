@@ -3,8 +3,10 @@
 //!
 //! Vectors are m/s in the world frame and point where the air moves (a wind *from* the west is
 //! `(+speed, 0, 0)`); `pfc.wind_from(speed, from_deg)` builds one from a meteorological direction.
-//! The source is read every 0.5 s of simulated time (docs/model.md §6), with `position` a float64 array
-//! of shape (3,), m, and `time` the simulation time, s. An exception raised by the callable stops
+//! The source is read on the first step, then about every 0.5 s of simulated time (docs/model.md
+//! §6): every 61 steps at 1/120 s, because the core's f32 timer is still a hair above zero after 60
+//! (docs/python.md, "Wind"). `position` is a float64 array of shape (3,), m, and `time` the
+//! simulation time at the end of the step, s. An exception raised by the callable stops
 //! the step and propagates out of `step()` unchanged; a return value that is not 3 finite floats
 //! raises `WindError`.
 
