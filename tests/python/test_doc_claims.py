@@ -143,6 +143,8 @@ def test_a_new_sim_reads_its_altitude_before_the_first_step() -> None:
     y = sim.state["position"][1]
     assert y == pytest.approx(1.3, abs=1e-6)
     assert sim.signals["altitude"] == pytest.approx(y, abs=1e-5)
+    k = sim.add_aircraft(position=(0.0, 500.0, 0.0), velocity=(0.0, 0.0, -50.0))
+    assert sim.get_signals(k)["altitude"] == pytest.approx(500.0, abs=1e-3)
 
 
 @NEEDS_SPAWN_SIGNALS

@@ -175,28 +175,30 @@ impl Fleet {
     }
 
     /// Copy the controls array into `out` (the steps run without the interpreter, while Python
-    /// threads may write to the array), checked finite unless `checked`, and clamped to the
-    /// controls' ranges in both: the array then reads back the commands in force.
+    /// threads may write to the array), checked finite unless `checked`.
     fn copy_controls(&self, py: Python<'_>, out: &mut Vec<f32>, checked: bool) -> Result<()> {
-        let arr = self.controls.bind(py);
+        let c = self.controls.bind(py).readonly();
         out.clear();
-        {
-            let c = arr.readonly();
-            match c.as_slice() {
-                Ok(s) => out.extend_from_slice(s),
-                Err(_) => out.extend(c.as_array().iter().copied()),
-            }
+        match c.as_slice() {
+            Ok(s) => out.extend_from_slice(s),
+            Err(_) => out.extend(c.as_array().iter().copied()),
         }
         if !checked {
             arrays::check_finite("controls", out, CTRL)?;
         }
+        Ok(())
+    }
+
+    /// Clamp the (finite) controls a step is about to use to their ranges, in `out` and in the
+    /// controls array: the array then reads back the commands in force.
+    fn clamp_controls(&self, py: Python<'_>, out: &mut [f32]) {
         if flight::clamp_control_rows(out) {
+            let arr = self.controls.bind(py);
             let mut rw = arr.readwrite();
             for (dst, src) in rw.as_array_mut().iter_mut().zip(out.iter()) {
                 *dst = *src;
             }
         }
-        Ok(())
     }
 
     /// Fleet indices from an `indices` argument (all when `None`).
@@ -354,7 +356,8 @@ impl Fleet {
     }
 
     /// Step every aircraft `n` times with `controls` (float32 [N, 5]: pitch, roll, yaw, throttle,
-    /// flaps), or with the controls in force when omitted. Fills `observations` and `signals`.
+    /// flaps, clamped in place to their ranges), or with the controls in force when omitted.
+    /// Fills `observations` and `signals`.
     #[pyo3(signature = (controls=None, n=1))]
     fn step(
         &mut self,
@@ -374,6 +377,7 @@ impl Fleet {
             self.ctrl_buf = ctrl;
             return Err(e.into());
         }
+        self.clamp_controls(py, &mut ctrl);
         let obs = self.obs_buf.clone_ref(py);
         let sig = self.sig_buf.clone_ref(py);
         let obs = obs.bind(py);
