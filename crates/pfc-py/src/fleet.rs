@@ -189,6 +189,18 @@ impl Fleet {
         Ok(())
     }
 
+    /// Clamp the (finite) controls a step is about to use to their ranges, in `out` and in the
+    /// controls array: the array then reads back the commands in force.
+    fn clamp_controls(&self, py: Python<'_>, out: &mut [f32]) {
+        if flight::clamp_control_rows(out) {
+            let arr = self.controls.bind(py);
+            let mut rw = arr.readwrite();
+            for (dst, src) in rw.as_array_mut().iter_mut().zip(out.iter()) {
+                *dst = *src;
+            }
+        }
+    }
+
     /// Fleet indices from an `indices` argument (all when `None`).
     fn indices(&self, indices: Option<&Bound<'_, PyAny>>) -> Result<Vec<usize>> {
         let Some(obj) = indices else {
@@ -208,6 +220,7 @@ impl Fleet {
                     Ok(i as usize)
                 } else {
                     Err(Error::AircraftIndex {
+                        argument: "indices",
                         index: i,
                         count: Some(self.n),
                     })
@@ -343,7 +356,8 @@ impl Fleet {
     }
 
     /// Step every aircraft `n` times with `controls` (float32 [N, 5]: pitch, roll, yaw, throttle,
-    /// flaps), or with the controls in force when omitted. Fills `observations` and `signals`.
+    /// flaps, clamped in place to their ranges), or with the controls in force when omitted.
+    /// Fills `observations` and `signals`.
     #[pyo3(signature = (controls=None, n=1))]
     fn step(
         &mut self,
@@ -363,6 +377,7 @@ impl Fleet {
             self.ctrl_buf = ctrl;
             return Err(e.into());
         }
+        self.clamp_controls(py, &mut ctrl);
         let obs = self.obs_buf.clone_ref(py);
         let sig = self.sig_buf.clone_ref(py);
         let obs = obs.bind(py);
@@ -437,6 +452,7 @@ impl Fleet {
                 let spawn = self.spawn(i);
                 let (world, id) =
                     Self::locate(self.chunks.get_mut(), i).ok_or(Error::AircraftIndex {
+                        argument: "indices",
                         index: i as i64,
                         count: Some(self.n),
                     })?;
@@ -502,6 +518,7 @@ impl Fleet {
                 };
                 let (world, id) =
                     Self::locate(self.chunks.get_mut(), i).ok_or(Error::AircraftIndex {
+                        argument: "indices",
                         index: i as i64,
                         count: Some(self.n),
                     })?;
