@@ -17,11 +17,6 @@ from conftest import REPO, run_pfc
 PYTHON_MD = (REPO / "docs" / "python.md").read_text()
 README = (REPO / "README.md").read_text()
 
-NEEDS_SPAWN_SIGNALS = pytest.mark.xfail(
-    strict=True, reason="needs World::spawn to compute signals"
-)
-
-
 def _wind_reads(dt: float, seconds: float) -> list[float]:
     """The times at which a Sim on the runway reads a Python wind callable over ``seconds``."""
     times: list[float] = []
@@ -137,7 +132,6 @@ def test_fleet_reset_index_names_indices(n: int, message: str) -> None:
         fleet.set_state(position=np.zeros((1, 3)), indices=[-1])
 
 
-@NEEDS_SPAWN_SIGNALS
 def test_a_new_sim_reads_its_altitude_before_the_first_step() -> None:
     sim = pfc.Sim()
     y = sim.state["position"][1]
@@ -147,14 +141,12 @@ def test_a_new_sim_reads_its_altitude_before_the_first_step() -> None:
     assert sim.get_signals(k)["altitude"] == pytest.approx(500.0, abs=1e-3)
 
 
-@NEEDS_SPAWN_SIGNALS
 def test_a_new_fleet_reads_its_altitude_before_the_first_step() -> None:
     fleet = pfc.Fleet(n=4)
     np.testing.assert_allclose(fleet.signals["altitude"], fleet.observations[:, 1], atol=1e-5)
     assert fleet.observations[0, 1] == pytest.approx(1.3, abs=1e-6)
 
 
-@NEEDS_SPAWN_SIGNALS
 def test_fleet_reset_row_reads_the_spawn_altitude_at_once() -> None:
     fleet = pfc.Fleet(n=3)
     fleet.trim(airspeed=50.0, altitude=1000.0)
