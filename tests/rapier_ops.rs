@@ -210,3 +210,70 @@ fn respawn_starts_over_exactly_as_spawn() {
     );
     assert_eq!(flown.signals(id).unwrap(), fresh.signals(fid).unwrap());
 }
+
+/// A trimmed spawn in a 5 m/s wind from the west (blowing toward +X, across an aircraft heading
+/// 0) is trimmed against the air: its ground velocity is the trim airspeed along the nose plus
+/// the wind, (5, 0, −50) m/s, so it has no sideslip, keeps heading 0 and holds its height.
+/// Trimmed against calm air instead it would start with a 5.7° sideslip (atan 5/50) and
+/// weathervane west.
+#[test]
+fn a_trimmed_spawn_in_a_crosswind_holds_heading_and_height() {
+    let mut w = World::default();
+    // At 500 m the gradient factor is 1: the whole 5 m/s.
+    w.set_weather(Box::new(ConstantWind::from_direction(5.0, 270.0)));
+    let (id, t) = w
+        .spawn_trimmed(
+            trainer_without_gusts(),
+            Vec3::new(0.0, 500.0, 0.0),
+            0.0,
+            50.0,
+        )
+        .unwrap();
+    let v = w.body_state(id).unwrap().linear_velocity;
+    assert!(
+        (v - Vec3::new(5.0, 0.0, -t.airspeed_ms)).norm() < 1e-4,
+        "{v:?}"
+    );
+    let mut worst_heading: Real = 0.0;
+    let mut worst_alt: Real = 0.0;
+    for _ in 0..10 * HZ {
+        w.step();
+        let s = w.signals(id).unwrap();
+        worst_heading = worst_heading.max(pfc::core::math::wrap_180(s.heading_deg).abs());
+        worst_alt = worst_alt.max((s.altitude_m - 500.0).abs());
+    }
+    assert!(worst_heading < 0.5, "heading drifted by {worst_heading}°");
+    assert!(worst_alt < 2.0, "altitude drifted by {worst_alt} m");
+    assert!(w.signals(id).unwrap().sideslip_deg.abs() < 0.2);
+}
+
+/// A re-trim in wind does the same from wherever the aircraft is: the trim airspeed along its
+/// heading (90°, east) plus the steady wind (5 m/s from the south, so blowing toward −Z), and the
+/// weather is read again at the next tick for the new height.
+#[test]
+fn retrim_in_wind_adds_the_steady_wind_at_the_new_place() {
+    let mut w = World::default();
+    w.set_weather(Box::new(ConstantWind::from_direction(5.0, 180.0)));
+    let spawn = Spawn::new(AircraftPose::from_attitude(
+        Vec3::new(0.0, 300.0, 0.0),
+        90.0,
+        0.0,
+        0.0,
+    ))
+    .forward_speed(40.0);
+    let id = w.spawn(trainer_without_gusts(), &spawn);
+    steps(&mut w, HZ);
+    let t = trim::level(&trainer_without_gusts(), 50.0, 800.0).unwrap();
+    w.retrim(id, &t).unwrap();
+    let b = w.body_state(id).unwrap();
+    let expected = attitude(heading_deg(b.orientation), 0.0, 0.0) * -Vec3::z() * 50.0
+        + Vec3::new(0.0, 0.0, -5.0);
+    assert!(
+        (b.linear_velocity - expected).norm() < 1e-3,
+        "{:?}",
+        b.linear_velocity
+    );
+    let reads = w.flight(id).unwrap().state().wind.reads();
+    w.step();
+    assert_eq!(w.flight(id).unwrap().state().wind.reads(), reads + 1);
+}

@@ -127,6 +127,27 @@ impl WindParams {
         let h = if agl.is_nan() { 0.0 } else { agl };
         f + (1.0 - f) * math::clamp(h / self.wind_gradient_height, 0.0, 1.0)
     }
+
+    /// The steady wind, m/s (world), that a reading `raw` of the weather source becomes at `agl` m
+    /// above ground: scaled by `wind_scale` and the [gradient factor](Self::gradient_factor). A
+    /// non-finite reading is calm; an absurd one is limited to [`MAX_WIND_SPEED`] after scaling
+    /// (limiting `raw` to MAX/k first keeps `raw·k` from overflowing).
+    ///
+    /// ```
+    /// use pfc_core::math::Vec3;
+    /// use pfc_core::wind::WindParams;
+    /// let p = WindParams::default(); // half the wind at the ground, all of it from 150 m
+    /// assert_eq!(p.steady_wind(Vec3::new(10.0, 0.0, 0.0), 0.0), Vec3::new(5.0, 0.0, 0.0));
+    /// assert_eq!(p.steady_wind(Vec3::new(10.0, 0.0, 0.0), 300.0), Vec3::new(10.0, 0.0, 0.0));
+    /// ```
+    pub fn steady_wind(&self, raw: Vec3, agl: Real) -> Vec3 {
+        let k = self.wind_scale * self.gradient_factor(agl);
+        if k > 0.0 && math::is_finite_vec(&raw) {
+            clamp_length(raw, MAX_WIND_SPEED / k).0 * k
+        } else {
+            Vec3::zeros()
+        }
+    }
 }
 
 /// One axis of the gust signal, in [−1, 1].
@@ -213,6 +234,13 @@ impl WindState {
         self.reads
     }
 
+    /// Read the weather source again at the next tick, whatever the timer says: after a re-trim
+    /// or a respawn somewhere else, where the steady wind sampled at the old place no longer
+    /// applies.
+    pub fn resample(&mut self) {
+        self.sampled = false;
+    }
+
     /// Never read the source again: keep the last steady wind (calm if never read). For a copy of
     /// a state that must not touch the weather (the tick module's `refresh_signals`).
     pub(crate) fn freeze_source(&mut self) {
@@ -235,15 +263,7 @@ impl WindState {
     ) -> Vec3 {
         self.timer -= dt;
         if !self.sampled || self.timer <= 0.0 {
-            let raw = source.wind(position, time);
-            let k = params.wind_scale * params.gradient_factor(agl);
-            // A non-finite source reads as calm; an absurd one is limited to MAX_WIND_SPEED after
-            // scaling (limiting `raw` to MAX/k first keeps `raw·k` from overflowing).
-            self.steady = if k > 0.0 && math::is_finite_vec(&raw) {
-                clamp_length(raw, MAX_WIND_SPEED / k).0 * k
-            } else {
-                Vec3::zeros()
-            };
+            self.steady = params.steady_wind(source.wind(position, time), agl);
             self.timer = WIND_SAMPLE_INTERVAL;
             self.sampled = true;
             self.reads += 1;

@@ -83,9 +83,14 @@ impl World {
         (scene::start_flight(handle, aircraft, spawn, seed), replica)
     }
 
-    /// Add an aircraft trimmed for steady level flight at `airspeed_ms` (calm air) at `position`,
-    /// flying toward `heading_deg`: pitch attitude, elevator, throttle and engine RPM from
+    /// Add an aircraft trimmed for steady level flight at `airspeed_ms` at `position`, pointing
+    /// toward `heading_deg`: pitch attitude, elevator, throttle and engine RPM from
     /// [`trim::level`] at the altitude `position.y`.
+    ///
+    /// The trim is solved against the air: the body's ground velocity is the trim airspeed along
+    /// the heading plus the steady wind at `position` ([`World::steady_wind_at`]; gusts are not
+    /// trimmed out). In a crosswind the nose keeps `heading_deg` and the track crabs downwind;
+    /// in a uniform steady wind the trim's attitude and throttle are those of calm air.
     pub fn spawn_trimmed(
         &mut self,
         aircraft: impl Into<Arc<Aircraft>>,
@@ -95,7 +100,8 @@ impl World {
     ) -> Result<(AircraftId, Trim), Error> {
         let aircraft: Arc<Aircraft> = aircraft.into();
         let t = trim::level(&aircraft, airspeed_ms, position.y)?;
-        let body = scene::trimmed_body_state(position, heading_deg, &t);
+        let mut body = scene::trimmed_body_state(position, heading_deg, &t);
+        body.linear_velocity += self.steady_wind_at(&aircraft, position);
         let spawn = Spawn::new(AircraftPose::new(body.position, body.orientation))
             .velocity(body.linear_velocity)
             .controls(t.controls())
@@ -141,16 +147,33 @@ impl World {
 
     /// Put aircraft `id` in the trimmed level flight `t` at the altitude `t.altitude_m`, over the
     /// point where it is now and keeping its heading: wings level, the trim's pitch attitude, the
-    /// trim airspeed along the level heading, no rotation, the trim's controls (flaps up, the
-    /// other inputs kept), every engine at the trim RPM, the smoothed signals restarted and the
-    /// signals recomputed at once ([`World::refresh_signals`]).
+    /// trim airspeed along the level heading relative to the air (plus the steady wind there,
+    /// [`World::steady_wind_at`], as in [`World::spawn_trimmed`]), no rotation, the trim's
+    /// controls (flaps up, the other inputs kept), every engine at the trim RPM, the weather
+    /// source read again at the next tick, the smoothed signals restarted and the signals
+    /// recomputed at once ([`World::refresh_signals`]).
     pub fn retrim(&mut self, id: AircraftId, t: &Trim) -> Result<(), Error> {
         let now = self.body_state(id)?;
         let position = Vec3::new(now.position.x, t.altitude_m, now.position.z);
-        let body = scene::trimmed_body_state(position, heading_deg(now.orientation), t);
+        let mut body = scene::trimmed_body_state(position, heading_deg(now.orientation), t);
+        let aircraft = self.flight(id)?.aircraft().clone();
+        body.linear_velocity += self.steady_wind_at(&aircraft, position);
         self.set_body_state(id, &body)?;
-        self.flight_mut(id)?.settle_trimmed(t);
+        let flight = self.flight_mut(id)?;
+        flight.settle_trimmed(t);
+        // The steady wind sampled before the jump belongs to the old place and height.
+        flight.state_mut().wind.resample();
         self.refresh_signals(id)
+    }
+
+    /// The steady wind, m/s (world), that `aircraft` at `position` would read from the weather
+    /// source now: the source's wind at `position` and the world's time, scaled by the
+    /// aircraft's `wind_scale` and the boundary-layer gradient at the height above ground there
+    /// (docs/model.md §6), without gusts. Reads the weather source once.
+    pub fn steady_wind_at(&mut self, aircraft: &Aircraft, position: Vec3) -> Vec3 {
+        let agl = self.height_above_ground(position);
+        let raw = self.weather.wind(position, self.time as Real);
+        aircraft.def().wind.steady_wind(raw, agl)
     }
 
     /// Teleport aircraft `id` to `state` (a game master's lift, a reset to a saved point): the
