@@ -350,3 +350,22 @@ def test_pilot_defaults_are_pfc_rapiers_mission() -> None:
 def test_fleet_and_sim_share_aircraft_count() -> None:
     assert pfc.Fleet(n=3).aircraft_count == 3
     assert pfc.Sim().aircraft_count == 1
+
+
+def test_trim_in_a_crosswind_is_against_the_air() -> None:
+    """A 5 m/s westerly across a trainer heading 0: trimmed against the air, the ground velocity
+    is the trim airspeed along the nose plus the wind, (5, 0, -50) m/s, and over 5 s the heading
+    stays at 0 and the height at 1000 m (trimmed against calm air it weathervaned to 353 deg)."""
+    definition = pfc.aircraft_definition("trainer")
+    definition["wind"]["gust_intensity"] = 0.0
+    sim = pfc.Sim(definition, wind=pfc.wind_from(5.0, 270.0))
+    sim.trim(airspeed=50.0, altitude=1000.0)
+    np.testing.assert_allclose(sim.state["velocity"], [5.0, 0.0, -50.0], atol=1e-4)
+    worst_heading = worst_alt = 0.0
+    for _ in range(5 * 120):
+        sim.step()
+        s = sim.signals
+        worst_heading = max(worst_heading, abs((s["heading"] + 180.0) % 360.0 - 180.0))
+        worst_alt = max(worst_alt, abs(s["altitude"] - 1000.0))
+    assert worst_heading < 0.5
+    assert worst_alt < 2.0
