@@ -248,8 +248,8 @@ fn a_trimmed_spawn_in_a_crosswind_holds_heading_and_height() {
 }
 
 /// A re-trim in wind does the same from wherever the aircraft is: the trim airspeed along its
-/// heading (90°, east) plus the steady wind (5 m/s from the south, so blowing toward −Z), and the
-/// weather is read again at the next tick for the new height.
+/// heading (90°, east) plus the steady wind (5 m/s from the south, so blowing toward −Z), which
+/// becomes the wind the aircraft last read.
 #[test]
 fn retrim_in_wind_adds_the_steady_wind_at_the_new_place() {
     let mut w = World::default();
@@ -273,7 +273,11 @@ fn retrim_in_wind_adds_the_steady_wind_at_the_new_place() {
         "{:?}",
         b.linear_velocity
     );
-    let reads = w.flight(id).unwrap().state().wind.reads();
+    // The wind read for the trim is the aircraft's steady wind; the next read is 0.5 s away.
+    let wind = &w.flight(id).unwrap().state().wind;
+    assert!((wind.steady() - Vec3::new(0.0, 0.0, -5.0)).norm() < 1e-5);
+    assert_eq!(wind.timer(), pfc::core::wind::WIND_SAMPLE_INTERVAL);
+    let reads = wind.reads();
     w.step();
-    assert_eq!(w.flight(id).unwrap().state().wind.reads(), reads + 1);
+    assert_eq!(w.flight(id).unwrap().state().wind.reads(), reads);
 }

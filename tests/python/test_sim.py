@@ -281,8 +281,8 @@ def test_wind_constant_callable_and_object() -> None:
         sim.trim(50.0, 1000.0)
         sim.run(2.0)
         results.append(sim.state["position"])
-        s = sim.signals
-        assert s["groundspeed"] != pytest.approx(s["airspeed"], abs=1.0)
+        # Trimmed against the air, the aircraft drifts downwind with it: 10 m/s x 2 s along +X.
+        assert sim.state["position"][0] == pytest.approx(20.0, abs=0.5)
         assert sim.state["wind"][0] > 5.0
     for r in results[1:]:
         np.testing.assert_allclose(r, results[0], atol=1e-3)

@@ -234,11 +234,15 @@ impl WindState {
         self.reads
     }
 
-    /// Read the weather source again at the next tick, whatever the timer says: after a re-trim
-    /// or a respawn somewhere else, where the steady wind sampled at the old place no longer
-    /// applies.
-    pub fn resample(&mut self) {
-        self.sampled = false;
+    /// Take `steady` (m/s, world; scale and gradient applied, [`WindParams::steady_wind`]) as
+    /// the steady wind just read from the weather source, as a trimmed start does when it reads
+    /// the weather at its place to trim against the air: the next read comes
+    /// [`WIND_SAMPLE_INTERVAL`] later, as after any read.
+    pub fn set_steady(&mut self, steady: Vec3) {
+        self.steady = steady;
+        self.timer = WIND_SAMPLE_INTERVAL;
+        self.sampled = true;
+        self.reads += 1;
     }
 
     /// Never read the source again: keep the last steady wind (calm if never read). For a copy of

@@ -89,7 +89,8 @@ impl World {
     ///
     /// The trim is solved against the air: the body's ground velocity is the trim airspeed along
     /// the heading plus the steady wind at `position` ([`World::steady_wind_at`]; gusts are not
-    /// trimmed out). In a crosswind the nose keeps `heading_deg` and the track crabs downwind;
+    /// trimmed out), which is also the steady wind the aircraft starts with (the next read of
+    /// the weather source comes 0.5 s later). In a crosswind the nose keeps `heading_deg` and the track crabs downwind;
     /// in a uniform steady wind the trim's attitude and throttle are those of calm air.
     pub fn spawn_trimmed(
         &mut self,
@@ -101,12 +102,16 @@ impl World {
         let aircraft: Arc<Aircraft> = aircraft.into();
         let t = trim::level(&aircraft, airspeed_ms, position.y)?;
         let mut body = scene::trimmed_body_state(position, heading_deg, &t);
-        body.linear_velocity += self.steady_wind_at(&aircraft, position);
+        let wind = self.steady_wind_at(&aircraft, position);
+        body.linear_velocity += wind;
         let spawn = Spawn::new(AircraftPose::new(body.position, body.orientation))
             .velocity(body.linear_velocity)
             .controls(t.controls())
             .engine_rpm(t.rpm);
-        Ok((self.spawn(aircraft, &spawn), t))
+        let id = self.spawn(aircraft, &spawn);
+        self.flight_mut(id)?.state_mut().wind.set_steady(wind);
+        self.refresh_signals(id)?;
+        Ok((id, t))
     }
 
     /// Put aircraft `id` back where `spawn` starts it, as [`World::spawn`] would have: the spawn's
@@ -149,20 +154,21 @@ impl World {
     /// point where it is now and keeping its heading: wings level, the trim's pitch attitude, the
     /// trim airspeed along the level heading relative to the air (plus the steady wind there,
     /// [`World::steady_wind_at`], as in [`World::spawn_trimmed`]), no rotation, the trim's
-    /// controls (flaps up, the other inputs kept), every engine at the trim RPM, the weather
-    /// source read again at the next tick, the smoothed signals restarted and the signals
-    /// recomputed at once ([`World::refresh_signals`]).
+    /// controls (flaps up, the other inputs kept), every engine at the trim RPM, that steady wind
+    /// as the one the aircraft last read (the next read 0.5 s later), the smoothed signals
+    /// restarted and the signals recomputed at once ([`World::refresh_signals`]).
     pub fn retrim(&mut self, id: AircraftId, t: &Trim) -> Result<(), Error> {
         let now = self.body_state(id)?;
         let position = Vec3::new(now.position.x, t.altitude_m, now.position.z);
         let mut body = scene::trimmed_body_state(position, heading_deg(now.orientation), t);
         let aircraft = self.flight(id)?.aircraft().clone();
-        body.linear_velocity += self.steady_wind_at(&aircraft, position);
+        let wind = self.steady_wind_at(&aircraft, position);
+        body.linear_velocity += wind;
         self.set_body_state(id, &body)?;
         let flight = self.flight_mut(id)?;
         flight.settle_trimmed(t);
-        // The steady wind sampled before the jump belongs to the old place and height.
-        flight.state_mut().wind.resample();
+        // The wind just read at the new place and height replaces the one sampled before the jump.
+        flight.state_mut().wind.set_steady(wind);
         self.refresh_signals(id)
     }
 
