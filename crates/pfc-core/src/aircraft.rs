@@ -6,7 +6,8 @@
 //! flown, so a definition that cannot fly never reaches the tick.
 //!
 //! Validation errors name the field by its path and say what is wrong, e.g.
-//! `surfaces[3].chord: must be > 0, got -1.0`.
+//! `surfaces[3].chord: must be > 0, got -1.0`. The TOML loader's errors use the same paths and add
+//! the line, e.g. `surfaces[0].flap_fractoin: unknown field, did you mean 'flap_fraction'? (line 21)`.
 //!
 //! # Frames
 //!
@@ -32,10 +33,12 @@ use crate::engine::{EngineDef, MAX_ENGINES};
 use crate::math::{self, Quat, Real, Vec3};
 pub use crate::panel::Panel;
 
+mod collider;
 #[cfg(feature = "toml")]
 mod toml_io;
 use crate::panel::PanelLanes;
 use crate::wind::WindParams;
+pub use collider::{ColliderDef, ColliderKind};
 
 /// Most panels (after mirroring) one aircraft may have.
 pub const MAX_PANELS: usize = 256;
@@ -126,58 +129,6 @@ impl Default for SurfaceDef {
             efficiency: 0.85,
             aspect_ratio_override: 0.0,
             post_stall_drag: 0.5,
-        }
-    }
-}
-
-/// The shape of a collision primitive a physics integration should attach (the core ignores them).
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
-#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
-#[cfg_attr(feature = "serde", serde(rename_all = "snake_case"))]
-pub enum ColliderKind {
-    /// A box with `half_extents`.
-    #[default]
-    Cuboid,
-    /// A sphere of `radius`.
-    Ball,
-    /// A capsule along the body's Z axis: `half_height` and `radius`.
-    Capsule,
-}
-
-/// A massless collision primitive fixed to the body: wheels, fuselage, wingtips.
-#[derive(Clone, Debug, PartialEq)]
-#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
-#[cfg_attr(feature = "serde", serde(default, deny_unknown_fields))]
-pub struct ColliderDef {
-    /// A name for debugging.
-    pub name: String,
-    /// Shape.
-    pub kind: ColliderKind,
-    /// Centre in the body frame, m.
-    pub position: [Real; 3],
-    /// Cuboid half extents, m.
-    pub half_extents: [Real; 3],
-    /// Ball or capsule radius, m.
-    pub radius: Real,
-    /// Capsule half height (along Z, without the caps), m.
-    pub half_height: Real,
-    /// Coulomb friction coefficient.
-    pub friction: Real,
-    /// Restitution (0 = no bounce).
-    pub restitution: Real,
-}
-
-impl Default for ColliderDef {
-    fn default() -> Self {
-        Self {
-            name: String::from("collider"),
-            kind: ColliderKind::Cuboid,
-            position: [0.0; 3],
-            half_extents: [0.5; 3],
-            radius: 0.5,
-            half_height: 0.5,
-            friction: 0.5,
-            restitution: 0.0,
         }
     }
 }
@@ -418,26 +369,6 @@ impl SurfaceDef {
         Quat::from_axis_angle(&Vec3::y_axis(), y)
             * Quat::from_axis_angle(&Vec3::x_axis(), x)
             * Quat::from_axis_angle(&Vec3::z_axis(), z)
-    }
-}
-
-impl ColliderDef {
-    fn check(&self, c: &Check<'_>) -> Checked {
-        c.finite3("position", &self.position)?;
-        match self.kind {
-            ColliderKind::Cuboid => {
-                for (i, h) in self.half_extents.iter().enumerate() {
-                    c.positive(&format!("half_extents[{i}]"), *h)?;
-                }
-            }
-            ColliderKind::Ball => c.positive("radius", self.radius)?,
-            ColliderKind::Capsule => {
-                c.positive("radius", self.radius)?;
-                c.positive("half_height", self.half_height)?;
-            }
-        }
-        c.non_negative("friction", self.friction)?;
-        c.within("restitution", self.restitution, 0.0, 1.0)
     }
 }
 

@@ -159,6 +159,51 @@ fn other_fields_are_checked_too() {
 }
 
 #[test]
+fn collider_fields_must_belong_to_its_kind() {
+    use pfc_core::aircraft::{ColliderDef, ColliderKind};
+    let with_collider = |c: ColliderDef| AircraftDef {
+        colliders: vec![c],
+        ..Default::default()
+    };
+    let e = error_of(&with_collider(ColliderDef {
+        kind: ColliderKind::Ball,
+        radius: 0.3,
+        half_extents: [1.0, 1.0, 1.0],
+        ..Default::default()
+    }));
+    assert_eq!(
+        e.to_string(),
+        "colliders[0].half_extents: does not apply to a ball collider (it has radius)"
+    );
+    let e = error_of(&with_collider(ColliderDef {
+        kind: ColliderKind::Ball,
+        half_height: 1.0,
+        ..Default::default()
+    }));
+    assert_eq!(
+        e.to_string(),
+        "colliders[0].half_height: does not apply to a ball collider (it has radius)"
+    );
+    let e = error_of(&with_collider(ColliderDef {
+        kind: ColliderKind::Capsule,
+        half_extents: [0.1, 0.1, 0.1],
+        ..Default::default()
+    }));
+    assert_eq!(
+        e.to_string(),
+        "colliders[0].half_extents: does not apply to a capsule collider (it has half_height and radius)"
+    );
+    // Its own fields, and the others at their defaults, are fine.
+    let capsule = with_collider(ColliderDef {
+        kind: ColliderKind::Capsule,
+        radius: 0.2,
+        half_height: 1.0,
+        ..Default::default()
+    });
+    assert!(capsule.validate().is_ok());
+}
+
+#[test]
 fn mirrored_surface_expands_to_a_reflected_twin() {
     let s = SurfaceDef {
         position: [2.0, 0.5, -1.0],
@@ -260,12 +305,131 @@ mod toml_loader {
     fn unknown_field_is_an_error_that_names_it() {
         let text = "[[surfaces]]\nname = \"wing\"\nchordd = 1.5\n";
         let e = AircraftDef::from_toml_str(text).unwrap_err();
-        assert!(e.reason.contains("chordd"), "{e}");
-        assert_eq!(e.path, "line 3", "{e}");
+        assert!(e.to_string().contains("chordd"), "{e}");
+        assert!(e.to_string().ends_with("(line 3)"), "{e}");
+        assert_eq!(
+            e.to_string(),
+            "surfaces[0].chordd: unknown field, did you mean 'chord'? (line 3)"
+        );
         let e = AircraftDef::from_toml_str("[engine]\nmax_rmp = 1.0\n").unwrap_err();
-        assert!(e.reason.contains("max_rmp"), "{e}");
+        assert!(e.to_string().contains("max_rmp"), "{e}");
+        assert_eq!(
+            e.to_string(),
+            "engine.max_rmp: unknown field, did you mean 'max_rpm'? (line 2)"
+        );
         let e = AircraftDef::from_toml_str("mass = \"heavy\"\n").unwrap_err();
-        assert_eq!(e.path, "line 1", "{e}");
+        assert!(e.to_string().ends_with("(line 1)"), "{e}");
+        assert_eq!(
+            e.to_string(),
+            "mass: invalid type: string \"heavy\", expected f32 (line 1)"
+        );
+        assert_eq!(e.path, "mass");
+    }
+
+    /// A definition long enough that the slip sits deep in it, as in a real file.
+    const TRAINER_HEAD: &str = r#"name = "trainer"
+mass = 1043.0
+inertia = [1825.0, 2667.0, 1285.0]
+
+[engine]
+num_engines = 1
+max_thrust_per_engine = 3000.0
+max_rpm = 2700.0
+
+[[surfaces]]
+name = "wing"
+chord = 1.5
+span = 5.4
+position = [2.7, 0.0, 0.0]
+control_axis = "aileron"
+"#;
+
+    #[test]
+    fn an_unknown_field_gives_its_path_a_suggestion_and_the_line() {
+        // The head is lines 1–15; the misspelt key is on line 16.
+        let text = format!("{TRAINER_HEAD}flap_fractoin = 0.25\n");
+        let e = AircraftDef::from_toml_str(&text).unwrap_err();
+        assert_eq!(
+            e.to_string(),
+            "surfaces[0].flap_fractoin: unknown field, did you mean 'flap_fraction'? (line 16)"
+        );
+        assert_eq!(e.path, "surfaces[0].flap_fractoin");
+        // The second [[surfaces]] table (line 17) is index 1; its slip is on line 19.
+        let text = format!("{TRAINER_HEAD}\n[[surfaces]]\nname = \"tail\"\nchrod = 1.0\n");
+        let e = AircraftDef::from_toml_str(&text).unwrap_err();
+        assert_eq!(
+            e.to_string(),
+            "surfaces[1].chrod: unknown field, did you mean 'chord'? (line 19)"
+        );
+    }
+
+    #[test]
+    fn an_unknown_field_far_from_every_name_lists_the_expected_ones() {
+        let e = AircraftDef::from_toml_str("[wind]\nturbulence = 1.0\n").unwrap_err();
+        assert_eq!(
+            e.to_string(),
+            "wind.turbulence: unknown field, expected one of 'wind_scale', \
+             'wind_surface_fraction', 'wind_gradient_height', 'gust_intensity', \
+             'gust_vertical_scale' (line 2)"
+        );
+    }
+
+    #[test]
+    fn an_unknown_enum_value_names_the_value_and_suggests_one() {
+        let e = AircraftDef::from_toml_str("airflow = \"per_surfce\"\n").unwrap_err();
+        assert_eq!(
+            e.to_string(),
+            "airflow: unknown value 'per_surfce', did you mean 'per_surface'? (line 1)"
+        );
+    }
+
+    #[test]
+    fn a_duplicate_table_names_the_key_and_its_path() {
+        // The second [engine] header is on line 17 (after the 15-line head and a blank line).
+        let text = format!("{TRAINER_HEAD}\n[engine]\nidle_rpm = 700.0\n");
+        let e = AircraftDef::from_toml_str(&text).unwrap_err();
+        assert_eq!(e.to_string(), "engine: duplicate key 'engine' (line 17)");
+        assert_eq!(e.path, "engine");
+    }
+
+    #[test]
+    fn a_duplicate_key_in_a_table_names_the_key_and_its_path() {
+        // `chord` again, on line 16, in the first [[surfaces]] table.
+        let text = format!("{TRAINER_HEAD}chord = 1.6\n");
+        let e = AircraftDef::from_toml_str(&text).unwrap_err();
+        assert_eq!(
+            e.to_string(),
+            "surfaces[0].chord: duplicate key 'chord' (line 16)"
+        );
+        let e = AircraftDef::from_toml_str("mass = 1.0\nmass = 2.0\n").unwrap_err();
+        assert_eq!(e.to_string(), "mass: duplicate key 'mass' (line 2)");
+    }
+
+    #[test]
+    fn a_syntax_error_keeps_its_line_as_the_path() {
+        let e = AircraftDef::from_toml_str("mass = = 1.0\n").unwrap_err();
+        assert_eq!(e.path, "line 1");
+    }
+
+    #[test]
+    fn a_collider_field_of_another_kind_is_refused_with_its_path() {
+        let text = r#"
+            [[colliders]]
+            name = "wheel"
+            kind = "ball"
+            radius = 0.3
+
+            [[colliders]]
+            name = "fuselage"
+            kind = "cuboid"
+            half_extents = [0.5, 0.5, 2.0]
+            radius = -0.3
+        "#;
+        let def = AircraftDef::from_toml_str(text).unwrap();
+        assert_eq!(
+            error_of(&def).to_string(),
+            "colliders[1].radius: does not apply to a cuboid collider (it has half_extents)"
+        );
     }
 
     #[test]
