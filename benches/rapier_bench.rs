@@ -14,7 +14,7 @@ use std::hint::black_box;
 use std::sync::Arc;
 
 use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
-use pfc::prelude::{Real, Vec3};
+use pfc::math::{Real, Vec3};
 use pfc::rapier::rapier3d::prelude::{
     ColliderBuilder, MassProperties, RigidBodyBuilder, RigidBodyHandle, Vector,
 };

@@ -2,6 +2,7 @@
 //! aircraft held at a fixed attitude in a 5 m/s westerly, printing forces and signals twice per
 //! second. Run with `cargo run --example core_tick`.
 
+use pfc::math::Vec3;
 use pfc::prelude::*;
 
 fn main() -> Result<(), DefinitionError> {

@@ -9,6 +9,7 @@
 
 use std::process::ExitCode;
 
+use pfc::math::{Real, Vec3};
 use pfc::prelude::*;
 use pfc::rapier::rapier3d::prelude::{
     CCDSolver, ColliderBuilder, ColliderSet, DefaultBroadPhase, ImpulseJointSet, IslandManager,

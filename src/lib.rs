@@ -6,9 +6,12 @@
 //!   guards and instrument signals, with no physics engine;
 //! - [`rapier`] ([`pfc_rapier`]): the flight model on rapier rigid bodies, a ready [`rapier::World`],
 //!   aircraft presets, trim and a small autopilot;
-//! - [`prelude`]: the core's most used names.
+//! - [`prelude`]: the core's most used names, which coexist with `rapier3d::prelude::*` (it
+//!   holds no math types);
+//! - [`math`] ([`pfc_core::math`]): the core's `Vec3`, `Quat` and `Real` (nalgebra), and its math.
 //!
 //! ```
+//! use pfc::math::Vec3;
 //! use pfc::prelude::*;
 //! use pfc::rapier::{AircraftPose, World, presets};
 //! let mut world = World::default();
@@ -19,6 +22,7 @@
 //! ```
 
 pub use pfc_core as core;
+pub use pfc_core::math;
 pub use pfc_core::prelude;
 pub use pfc_rapier as rapier;
 

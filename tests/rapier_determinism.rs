@@ -1,6 +1,7 @@
 //! Bit-identity: run twice, many aircraft against one alone, snapshot and restore, and (with the
 //! `enhanced-determinism` feature) a golden digest.
 
+use pfc::math::{Real, Vec3};
 use pfc::prelude::*;
 use pfc::rapier::{AircraftId, AircraftPose, Spawn, World, WorldConfig, presets};
 

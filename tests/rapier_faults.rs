@@ -1,6 +1,7 @@
 //! Faults injected into a flying trainer: teleports, NaN and absurd velocities, spin spikes. The
 //! guards keep every number finite and the solver alive.
 
+use pfc::math::{Real, Vec3};
 use pfc::prelude::*;
 use pfc::rapier::{AircraftId, World, presets};
 

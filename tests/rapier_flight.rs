@@ -3,6 +3,7 @@
 use std::sync::Arc;
 
 use pfc::core::aircraft::Aircraft;
+use pfc::math::{Real, Vec3};
 use pfc::prelude::*;
 use pfc::rapier::pilot::AttitudeHold;
 use pfc::rapier::{AircraftId, AircraftPose, Spawn, World, WorldConfig, presets, trim};

@@ -1,5 +1,6 @@
 //! `FlightBody` on a body of the user's own rapier scene, without `World`.
 
+use pfc::math::{Real, Vec3};
 use pfc::prelude::*;
 use pfc::rapier::rapier3d::prelude::{
     CCDSolver, ColliderSet, DefaultBroadPhase, ImpulseJointSet, IntegrationParameters,

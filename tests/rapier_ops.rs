@@ -3,6 +3,7 @@
 
 use pfc::core::aircraft::Aircraft;
 use pfc::core::model::BodyState;
+use pfc::math::{Real, Vec3};
 use pfc::prelude::*;
 use pfc::rapier::world::{attitude, heading_deg};
 use pfc::rapier::{AircraftPose, Spawn, World, presets, trim};

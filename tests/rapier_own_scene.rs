@@ -2,6 +2,7 @@
 //! four traps of a hand-built scene (AGL before the first step, solver substeps, engines at rest,
 //! mass) has a test here that fails if the trap comes back.
 
+use pfc::math::{Real, Vec3};
 use pfc::prelude::*;
 use pfc::rapier::rapier3d::prelude::{
     CCDSolver, ColliderBuilder, ColliderSet, DefaultBroadPhase, ImpulseJointSet,

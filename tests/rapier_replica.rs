@@ -1,6 +1,7 @@
 //! Authority and replica: only the authority computes; the replica shows the same gauges.
 
 use pfc::core::signals::{ENGINE_RPM, SIGNALS};
+use pfc::math::Vec3;
 use pfc::prelude::*;
 use pfc::rapier::{AircraftPose, Role, World, WorldConfig, presets};
 

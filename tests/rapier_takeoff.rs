@@ -1,5 +1,6 @@
 //! The trainer on the runway: it sits on its gear, and takes off at full throttle.
 
+use pfc::math::Real;
 use pfc::prelude::*;
 use pfc::rapier::pilot::{MissionConfig, Phase, ScriptedFlight};
 use pfc::rapier::world::gear_height;

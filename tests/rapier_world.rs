@@ -1,5 +1,6 @@
 //! The world: AGL over terrain, aircraft that do not collide, substeps, the frame accumulator, ids.
 
+use pfc::math::{Real, Vec3};
 use pfc::prelude::*;
 use pfc::rapier::rapier3d::prelude::{ColliderBuilder, Vector};
 use pfc::rapier::world::{MAX_AGL_M, default_gust_seed, gear_height};

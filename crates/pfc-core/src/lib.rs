@@ -110,13 +110,20 @@ pub mod trim;
 pub mod wind;
 
 /// The names most programs need.
+///
+/// It holds no math types: `Vec3`, `Quat` and `Real` are at [`math`](crate::math)
+/// (`use pfc_core::math::{Quat, Real, Vec3};`). A program on rapier or Bevy also glob-imports
+/// their prelude, whose `Vec3` is glam's and whose `Real` is rapier's; two globs that export the
+/// same name make every use of it ambiguous, so this prelude leaves the math names out, as
+/// bevy_rapier's and avian's preludes do. The core's are nalgebra types (`Vec3` is
+/// `nalgebra::Vector3<f32>`): import them by path, next to the other engine's, and convert at the
+/// boundary.
 pub mod prelude {
     pub use crate::aero::{AeroParams, LiftModel, SurfaceFrame};
     pub use crate::aircraft::{Aircraft, AircraftDef, AirflowMode, DefinitionError, SurfaceDef};
     pub use crate::atmosphere::{Atmosphere, AtmosphereModel};
     pub use crate::controls::{ControlAxis, ControlInputs};
     pub use crate::engine::EngineDef;
-    pub use crate::math::{Quat, Real, Vec3};
     pub use crate::model::{BodyState, Environment, Inputs, Output, State, step};
     pub use crate::signals::Signals;
     pub use crate::wind::{ConstantWind, FnWind, WeatherSource, WindParams};

@@ -8,8 +8,9 @@
 //! ## Quick start
 //!
 //! ```
-//! use pfc_rapier::{AircraftPose, World, presets};
+//! use pfc_core::math::Vec3;
 //! use pfc_core::prelude::*;
+//! use pfc_rapier::{AircraftPose, World, presets};
 //!
 //! let mut world = World::default(); // flat ground with a runway, calm air, 120 Hz
 //! let trainer = presets::load("trainer")?;
@@ -34,6 +35,7 @@
 //! [`FlightBody`] per aircraft, and calls into it once before every rapier step:
 //!
 //! ```
+//! use pfc_core::math::Vec3;
 //! use pfc_core::prelude::*;
 //! use pfc_rapier::rapier3d::prelude::*;
 //! use pfc_rapier::{agl, convert, presets, scene};
