@@ -111,7 +111,7 @@ pub mod wind;
 
 /// The names most programs need.
 ///
-/// It holds no math types: `Vec3`, `Quat` and `Real` are at [`math`](crate::math)
+/// It holds no math types: `Vec3`, `Quat` and `Real` are at [`math`]
 /// (`use pfc_core::math::{Quat, Real, Vec3};`). A program on rapier or Bevy also glob-imports
 /// their prelude, whose `Vec3` is glam's and whose `Real` is rapier's; two globs that export the
 /// same name make every use of it ambiguous, so this prelude leaves the math names out, as
