@@ -6,8 +6,9 @@
 //! flown, so a definition that cannot fly never reaches the tick.
 //!
 //! Validation errors name the field by its path and say what is wrong, e.g.
-//! `surfaces[3].chord: must be > 0, got -1.0`. The TOML loader's errors use the same paths and add
-//! the line, e.g. `surfaces[0].flap_fractoin: unknown field, did you mean 'flap_fraction'? (line 21)`.
+//! `surfaces[3].chord: must be > 0, got -1.0`. The TOML loader's errors use the same paths and
+//! add the line, e.g.
+//! `surfaces[0].flap_fractoin: unknown field, did you mean 'flap_fraction'? (line 21)`.
 //!
 //! # Frames
 //!

@@ -13,6 +13,7 @@
 //! ## Quick start
 //!
 //! ```
+//! use pfc_core::math::Vec3;
 //! use pfc_core::prelude::*;
 //!
 //! // A 16 m² wing with a tail, flying level at 50 m/s, 1000 m up.

@@ -191,7 +191,8 @@ fn collider_fields_must_belong_to_its_kind() {
     }));
     assert_eq!(
         e.to_string(),
-        "colliders[0].half_extents: does not apply to a capsule collider (it has half_height and radius)"
+        "colliders[0].half_extents: does not apply to a capsule collider \
+         (it has half_height and radius)"
     );
     // Its own fields, and the others at their defaults, are fine.
     let capsule = with_collider(ColliderDef {

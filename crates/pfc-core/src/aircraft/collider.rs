@@ -48,9 +48,9 @@ impl ColliderKind {
 ///
 /// Only the shape fields of its [`kind`](Self::kind) are read (`half_extents` for a cuboid,
 /// `radius` for a ball, `half_height` and `radius` for a capsule); the others must keep their
-/// defaults, and [`AircraftDef::validate`](super::AircraftDef::validate) refuses one that was set, e.g.
-/// `colliders[1].radius: does not apply to a cuboid collider (it has half_extents)`, so that a
-/// value written for the wrong kind is not silently ignored.
+/// defaults, and [`AircraftDef::validate`](super::AircraftDef::validate) refuses one that was
+/// set, e.g. `colliders[1].radius: does not apply to a cuboid collider (it has half_extents)`, so
+/// that a value written for the wrong kind is not silently ignored.
 #[derive(Clone, Debug, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 #[cfg_attr(feature = "serde", serde(default, deny_unknown_fields))]

@@ -12,9 +12,9 @@
 //! The path of a field that fails to deserialize comes from `serde_path_to_error`. A duplicate key
 //! fails earlier, while the document is parsed, before any field has a type: its path is found from
 //! the table headers (`[engine]`, `[[surfaces]]`) that precede it. An unknown field or an unknown
-//! enum value is matched against the names serde expected, and the closest one is suggested when it
-//! is within [`MAX_SUGGESTION_DISTANCE`] edits (see [`suggestion`]). A syntax error, which belongs to
-//! no field, keeps the path `line N`.
+//! enum value is matched against the names serde expected, and the closest one is suggested when
+//! it is at most [`MAX_SUGGESTION_DISTANCE`] edits away and the edits are at most a third of the
+//! name. A syntax error, which belongs to no field, keeps the path `line N`.
 
 use alloc::format;
 use alloc::string::{String, ToString};
@@ -34,14 +34,17 @@ const MAX_SUGGESTION_DISTANCE: usize = 2;
 const ROOT_PATH: &str = "<toml>";
 
 impl AircraftDef {
-    /// Parse a TOML definition. Omitted fields take their defaults; an unknown field, a duplicate key
-    /// or a value of the wrong type is an error that names the field by its path and gives the line
-    /// (see the module docs). The result is not yet validated: call [`AircraftDef::validate`].
+    /// Parse a TOML definition. Omitted fields take their defaults; an unknown field, a duplicate
+    /// key or a value of the wrong type is an error that names the field by its path and gives the
+    /// line (see the module docs). The result is not yet validated: call [`AircraftDef::validate`].
     ///
     /// ```
     /// use pfc_core::aircraft::AircraftDef;
     /// let e = AircraftDef::from_toml_str("[[surfaces]]\nchordd = 1.5\n").unwrap_err();
-    /// assert_eq!(e.to_string(), "surfaces[0].chordd: unknown field, did you mean 'chord'? (line 2)");
+    /// assert_eq!(
+    ///     e.to_string(),
+    ///     "surfaces[0].chordd: unknown field, did you mean 'chord'? (line 2)"
+    /// );
     /// ```
     pub fn from_toml_str(text: &str) -> Result<Self, DefinitionError> {
         let (root, errors) = DeTable::parse_recoverable(text);
@@ -74,8 +77,8 @@ fn with_line(text: &str, reason: &str, span: Option<Range<usize>>) -> String {
     }
 }
 
-/// An error of the typed pass: the field's path, the reason (with a suggestion for an unknown name),
-/// the line.
+/// An error of the typed pass: the field's path, the reason (with a suggestion for an unknown
+/// name), the line.
 fn deserialize_error(
     text: &str,
     e: &serde_path_to_error::Error<toml::de::Error>,
@@ -88,8 +91,8 @@ fn deserialize_error(
     }
     let reason = match unknown_name(message) {
         Some(unknown) => {
-            // serde_path_to_error ends the path at an unknown key, so the reason does not repeat it;
-            // an unknown enum value's path ends at its field, so the reason names the value.
+            // serde_path_to_error ends the path at an unknown key, so the reason does not repeat
+            // it; an unknown enum value's path ends at its field, so the reason names the value.
             let what = match unknown.kind {
                 Unknown::Field => String::from("unknown field"),
                 Unknown::Variant => format!("unknown value '{}'", unknown.name),
