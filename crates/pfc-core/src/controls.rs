@@ -50,6 +50,7 @@ pub enum ControlAxis {
 
 /// The pilot's (or agent's) commands for one tick. Values outside their range are clamped.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct ControlInputs {
     /// Pitch, −1 (nose down) to +1 (nose up).
     pub pitch: Real,

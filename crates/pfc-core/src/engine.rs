@@ -113,6 +113,7 @@ impl EngineDef {
 
 /// The state of one engine.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct EngineState {
     /// Shaft speed, rev/min.
     pub rpm: Real,

@@ -34,6 +34,7 @@ pub const ORIENTATION_NORM_TOLERANCE: Real = 1.0e-3;
 
 /// Why a tick was reset.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub enum ResetReason {
     /// The linear velocity had a NaN or infinite component.
     NonFiniteVelocity,
@@ -49,6 +50,7 @@ pub enum ResetReason {
 
 /// What the guards did in one tick. `Default` is "nothing tripped".
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct GuardReport {
     /// Rule 1 tripped: velocities were zeroed and the tick skipped.
     pub reset: Option<ResetReason>,

@@ -275,6 +275,7 @@ macro_rules! signal_table {
 
         /// One tick's instrument signals, already sanitized.
         #[derive(Clone, Debug, Default, PartialEq)]
+        #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
         pub struct Signals {
             $(
                 $(#[$doc])*

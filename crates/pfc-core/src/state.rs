@@ -25,6 +25,7 @@ pub use crate::engine::RPM_TO_DEG_PER_S;
 
 /// The rigid body as the physics engine sees it.
 #[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct BodyState {
     /// World position of the body origin, m.
     pub position: Vec3,
@@ -49,6 +50,7 @@ impl Default for BodyState {
 
 /// What the game or agent commands this tick.
 #[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Inputs {
     /// Stick, pedals, throttle and flap lever.
     pub controls: ControlInputs,
@@ -81,6 +83,7 @@ pub struct Environment<'a> {
 
 /// One impulse to apply at a world point.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Impulse {
     /// Impulse, N·s, world frame.
     pub impulse: Vec3,
@@ -91,6 +94,7 @@ pub struct Impulse {
 /// What one panel did this tick. Its extent (the corners a debug draw outlines) comes on demand from
 /// [`Output::panel_corners`], so that ticks nobody draws do not pay for it.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct SurfaceDebug {
     /// Angle of attack, deg.
     pub alpha_deg: Real,
@@ -117,6 +121,7 @@ pub struct SurfaceDebug {
 
 /// The per-aircraft state the model carries between ticks.
 #[derive(Clone, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct State {
     /// Simulation time, s.
     pub time: Real,
@@ -189,6 +194,7 @@ impl State {
 
 /// Everything one tick produces. Allocate it once with [`Output::new`] and reuse it.
 #[derive(Clone, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Output {
     /// One impulse per panel, then the fuselage drag, then one per engine. Zero where nothing acts.
     pub impulses: Vec<Impulse>,

@@ -172,6 +172,7 @@ fn gust_sum(a: Real, b: Real, c: Real) -> Real {
 /// Only [`WindState::step`] advances the sampling timer and the gust clock (read them with the
 /// accessors); the gust phase offset is the caller's to choose.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct WindState {
     /// The steady wind after scale and gradient, m/s (world).
     steady: Vec3,

@@ -91,8 +91,11 @@ impl std::error::Error for MassMismatch {}
 
 /// A flight model driving one rapier rigid body.
 #[derive(Clone, Debug)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct FlightBody {
     handle: RigidBodyHandle,
+    /// Saved as its definition and validated again on load (see [`crate::snapshot`]).
+    #[cfg_attr(feature = "serde", serde(with = "crate::snapshot::shared_aircraft"))]
     aircraft: Arc<Aircraft>,
     state: State,
     output: Output,

@@ -32,6 +32,7 @@ use crate::error::Error;
 
 /// The replicated signals of one aircraft.
 #[derive(Clone, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Replica {
     signals: Signals,
     max_rpm: Real,

@@ -22,6 +22,7 @@ use crate::replica::Replica;
 
 /// One aircraft in a world.
 #[derive(Clone, Debug)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub(crate) struct Slot {
     pub(crate) flight: FlightBody,
     pub(crate) colliders: Vec<ColliderHandle>,
