@@ -226,6 +226,19 @@ impl World {
     }
 }
 
+/// A summary (time, steps, counts): the full state is too large to print.
+impl core::fmt::Debug for WorldSnapshot {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        f.debug_struct("WorldSnapshot")
+            .field("time", &self.time)
+            .field("steps", &self.steps)
+            .field("bodies", &self.bodies.len())
+            .field("colliders", &self.colliders.len())
+            .field("aircraft", &self.slots.iter().flatten().count())
+            .finish_non_exhaustive()
+    }
+}
+
 impl WorldSnapshot {
     /// Simulation time of the snapshot, s.
     pub fn time(&self) -> f64 {
