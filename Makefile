@@ -43,9 +43,12 @@ doc:
 ## test-rust: every Rust test and doctest, then the own_scene example (a rapier scene of your own
 ## flying 60 s; it exits non-zero if the altitude drifts). The dev profile runs it in about 0.1 s
 ## (deps at opt-level 2) and reuses the test build, so no release build is needed.
+## The snapshot-bytes test needs the `serde` feature: it builds rapier once more with
+## `serde-serialize` (about 3.5 min on a cold target, seconds once warm).
 test-rust:
 	$(CARGO) test --workspace --exclude pfc-py --all-targets
 	$(CARGO) test --workspace --exclude pfc-py --doc
+	$(CARGO) test -p pfc --features serde --test rapier_snapshot_bytes
 	$(CARGO) run --example own_scene
 
 ## Bit-identical replays under rapier's enhanced-determinism, with a golden digest. Separate

@@ -147,7 +147,10 @@ fn bytes_of_another_version_are_refused_with_both_versions() {
         }
     );
     let msg = e.to_string();
-    assert!(msg.contains("version 2") && msg.contains("expected version 1"), "{msg}");
+    assert!(
+        msg.contains("version 2") && msg.contains("expected version 1"),
+        "{msg}"
+    );
 }
 
 #[test]
@@ -162,7 +165,10 @@ fn a_truncated_buffer_is_refused_with_both_lengths() {
             found: len - 1
         }
     );
-    assert!(e.to_string().contains(&format!("expected {len} bytes, found {}", len - 1)));
+    assert!(
+        e.to_string()
+            .contains(&format!("expected {len} bytes, found {}", len - 1))
+    );
     // Cut inside the header: the header-and-checksum minimum of 28 bytes is expected.
     for cut in [0, 5, 11, 19] {
         assert_eq!(
@@ -225,8 +231,13 @@ fn a_definition_that_no_longer_validates_is_refused_on_load() {
     let mut def = presets::trainer().def().clone();
     def.alt_agl_smoothing_tau = tau;
     let mut w = World::default();
-    w.spawn_trimmed(def.validate().unwrap(), Vec3::new(0.0, 500.0, 0.0), 0.0, 50.0)
-        .unwrap();
+    w.spawn_trimmed(
+        def.validate().unwrap(),
+        Vec3::new(0.0, 500.0, 0.0),
+        0.0,
+        50.0,
+    )
+    .unwrap();
     w.step();
     let mut bytes = w.snapshot().to_bytes();
     let pattern = tau.to_le_bytes();
@@ -236,7 +247,11 @@ fn a_definition_that_no_longer_validates_is_refused_on_load() {
         .filter(|(_, x)| *x == pattern)
         .map(|(i, _)| i)
         .collect();
-    assert_eq!(at.len(), 1, "the smoothing time is saved once, in the definition");
+    assert_eq!(
+        at.len(),
+        1,
+        "the smoothing time is saved once, in the definition"
+    );
     bytes[at[0]..at[0] + 4].copy_from_slice(&(-1.0 as Real).to_le_bytes());
     reseal(&mut bytes);
     let e = WorldSnapshot::from_bytes(&bytes).unwrap_err();

@@ -137,6 +137,7 @@
 //! | feature | default | what it does |
 //! |---|---|---|
 //! | `enhanced-determinism` | no | rapier's cross-platform determinism (libm, no SIMD): bit-identical replays everywhere |
+//! | `serde` | no | Serialize/Deserialize on [`WorldSnapshot`] (rapier's `serde-serialize`, pfc-core's `serde`) and its versioned, checksummed bytes: `WorldSnapshot::to_bytes` / `from_bytes` (postcard payload, see [`snapshot`]) |
 //!
 //! ## Frames and units
 //!
@@ -168,6 +169,8 @@ pub use error::Error;
 pub use pfc_core;
 pub use rapier3d;
 pub use replica::Replica;
+#[cfg(feature = "serde")]
+pub use snapshot::SnapshotError;
 pub use snapshot::WorldSnapshot;
 pub use trim::Trim;
 pub use world::{

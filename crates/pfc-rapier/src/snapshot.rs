@@ -17,19 +17,20 @@
 //!
 //! # Bytes (feature `serde`)
 //!
-//! With the `serde` feature, [`WorldSnapshot`] is `Serialize + Deserialize` and
-//! [`WorldSnapshot::to_bytes`] / [`WorldSnapshot::from_bytes`] write and read this versioned,
+//! With the `serde` feature (these items are documented only when it is on), [`WorldSnapshot`] is
+//! `Serialize + Deserialize` and
+//! `WorldSnapshot::to_bytes` / `WorldSnapshot::from_bytes` write and read this versioned,
 //! checksummed format (integers little-endian):
 //!
 //! | offset | size, bytes | field |
 //! |---|---|---|
-//! | 0 | 8 | [`MAGIC`], `b"PFCSNAP\0"` |
-//! | 8 | 4 | format version, `u32` ([`FORMAT_VERSION`]) |
+//! | 0 | 8 | `MAGIC`, `b"PFCSNAP\0"` |
+//! | 8 | 4 | format version, `u32` (`FORMAT_VERSION`) |
 //! | 12 | 8 | payload length `n`, `u64` |
 //! | 20 | `n` | payload: the snapshot in [postcard](https://docs.rs/postcard) (serde, floats as their raw IEEE bits) |
 //! | 20 + `n` | 8 | checksum, `u64`: 64-bit FNV-1a over bytes `0 .. 20 + n` (header and payload) |
 //!
-//! [`WorldSnapshot::from_bytes`] refuses, each with its own [`SnapshotError`] variant: another
+//! `WorldSnapshot::from_bytes` refuses, each with its own `SnapshotError` variant: another
 //! magic, another format version (expected and found), a buffer whose length is not the one the
 //! header announces (a truncated buffer; expected and found), a checksum mismatch (flipped bits:
 //! FNV-1a XORs each byte in and multiplies by an odd prime, a bijection, so any change confined to
@@ -38,12 +39,12 @@
 //!
 //! **Version rule:** any change to a saved type (a field added, removed, reordered or retyped in
 //! this crate, in pfc-core's state, or a rapier upgrade that changes its serde layout) bumps
-//! [`FORMAT_VERSION`]. The payload is not self-describing: old bytes are refused, not guessed at.
+//! `FORMAT_VERSION`. The payload is not self-describing: old bytes are refused, not guessed at.
 //!
 //! **Aircraft definitions.** Each aircraft is saved as its [`pfc_core::aircraft::AircraftDef`] and
 //! validated again on load ([`pfc_core::aircraft::AircraftDef::validate`]), so the loaded
 //! [`pfc_core::aircraft::Aircraft`] is the one the definition gives today; a definition that no
-//! longer validates fails with [`SnapshotError::Definition`]. Aircraft that shared one
+//! longer validates fails with `SnapshotError::Definition`. Aircraft that shared one
 //! `Arc<Aircraft>` get one each (equal values).
 //!
 //! **Floats.** postcard writes every `f32`/`f64` as its bits, so a round trip is bit-exact, NaN
@@ -326,7 +327,10 @@ impl core::fmt::Display for SnapshotError {
             ),
             SnapshotError::Decode(msg) => write!(f, "snapshot payload does not decode: {msg}"),
             SnapshotError::Definition(e) => {
-                write!(f, "an aircraft definition in the snapshot no longer validates: {e}")
+                write!(
+                    f,
+                    "an aircraft definition in the snapshot no longer validates: {e}"
+                )
             }
         }
     }
@@ -372,7 +376,8 @@ impl WorldSnapshot {
         if magic != MAGIC {
             return Err(SnapshotError::Magic { found: magic });
         }
-        let version = u32::from_le_bytes(bytes.get(8..12).ok_or(short.clone())?.try_into().unwrap());
+        let version =
+            u32::from_le_bytes(bytes.get(8..12).ok_or(short.clone())?.try_into().unwrap());
         if version != FORMAT_VERSION {
             return Err(SnapshotError::Version {
                 expected: FORMAT_VERSION,
