@@ -25,7 +25,6 @@
 use alloc::format;
 use alloc::string::String;
 use alloc::vec::Vec;
-use core::fmt;
 
 use crate::aero::{AeroConstants, AeroParams, LiftModel, SurfaceFrame};
 use crate::atmosphere::Atmosphere;
@@ -34,11 +33,14 @@ use crate::engine::{EngineDef, MAX_ENGINES};
 use crate::math::{self, Quat, Real, Vec3};
 pub use crate::panel::Panel;
 
+mod check;
 mod collider;
 #[cfg(feature = "toml")]
 mod toml_io;
 use crate::panel::PanelLanes;
 use crate::wind::WindParams;
+pub use check::DefinitionError;
+use check::{Check, Checked};
 pub use collider::{ColliderDef, ColliderKind};
 
 /// Most panels (after mirroring) one aircraft may have.
@@ -196,83 +198,6 @@ impl Default for AircraftDef {
             input_shaper: InputShaper::default(),
             surfaces: Vec::new(),
             colliders: Vec::new(),
-        }
-    }
-}
-
-/// A definition that cannot fly: the field's path and the reason.
-#[derive(Clone, Debug, PartialEq, Eq)]
-pub struct DefinitionError {
-    /// Path of the offending field, e.g. `surfaces[3].chord`.
-    pub path: String,
-    /// What is wrong, e.g. `must be > 0, got -1.0`.
-    pub reason: String,
-}
-
-impl DefinitionError {
-    /// An error at `path` with `reason`.
-    pub fn new(path: impl Into<String>, reason: impl Into<String>) -> Self {
-        Self {
-            path: path.into(),
-            reason: reason.into(),
-        }
-    }
-}
-
-impl fmt::Display for DefinitionError {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write!(f, "{}: {}", self.path, self.reason)
-    }
-}
-
-impl core::error::Error for DefinitionError {}
-
-/// The checks, each producing a [`DefinitionError`] at a path.
-struct Check<'a> {
-    prefix: &'a str,
-}
-
-type Checked = Result<(), DefinitionError>;
-
-impl Check<'_> {
-    fn err(&self, field: &str, reason: String) -> DefinitionError {
-        DefinitionError::new(format!("{}{}", self.prefix, field), reason)
-    }
-    fn finite(&self, field: &str, v: Real) -> Checked {
-        if v.is_finite() {
-            Ok(())
-        } else {
-            Err(self.err(field, format!("must be finite, got {v:?}")))
-        }
-    }
-    fn finite3(&self, field: &str, v: &[Real; 3]) -> Checked {
-        for (i, x) in v.iter().enumerate() {
-            self.finite(&format!("{field}[{i}]"), *x)?;
-        }
-        Ok(())
-    }
-    fn positive(&self, field: &str, v: Real) -> Checked {
-        self.finite(field, v)?;
-        if v > 0.0 {
-            Ok(())
-        } else {
-            Err(self.err(field, format!("must be > 0, got {v:?}")))
-        }
-    }
-    fn non_negative(&self, field: &str, v: Real) -> Checked {
-        self.finite(field, v)?;
-        if v >= 0.0 {
-            Ok(())
-        } else {
-            Err(self.err(field, format!("must be >= 0, got {v:?}")))
-        }
-    }
-    fn within(&self, field: &str, v: Real, lo: Real, hi: Real) -> Checked {
-        self.finite(field, v)?;
-        if (lo..=hi).contains(&v) {
-            Ok(())
-        } else {
-            Err(self.err(field, format!("must be in [{lo:?}, {hi:?}], got {v:?}")))
         }
     }
 }

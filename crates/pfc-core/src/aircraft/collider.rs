@@ -7,7 +7,7 @@
 use alloc::format;
 use alloc::string::String;
 
-use super::{Check, Checked};
+use super::check::{Check, Checked};
 use crate::math::Real;
 
 /// The shape of a collision primitive a physics integration should attach (the core ignores them).
