@@ -89,8 +89,8 @@ impl World {
     ///
     /// The trim is solved against the air: the body's ground velocity is the trim airspeed along
     /// the heading plus the steady wind at `position` ([`World::steady_wind_at`]; gusts are not
-    /// trimmed out), which is also the steady wind the aircraft starts with (the next read of
-    /// the weather source comes 0.5 s later). In a crosswind the nose keeps `heading_deg` and the track crabs downwind;
+    /// trimmed out). Like any new aircraft it reads the weather source again at its first tick,
+    /// so a source changed right after the spawn takes effect at once. In a crosswind the nose keeps `heading_deg` and the track crabs downwind;
     /// in a uniform steady wind the trim's attitude and throttle are those of calm air.
     pub fn spawn_trimmed(
         &mut self,
@@ -102,16 +102,12 @@ impl World {
         let aircraft: Arc<Aircraft> = aircraft.into();
         let t = trim::level(&aircraft, airspeed_ms, position.y)?;
         let mut body = scene::trimmed_body_state(position, heading_deg, &t);
-        let wind = self.steady_wind_at(&aircraft, position);
-        body.linear_velocity += wind;
+        body.linear_velocity += self.steady_wind_at(&aircraft, position);
         let spawn = Spawn::new(AircraftPose::new(body.position, body.orientation))
             .velocity(body.linear_velocity)
             .controls(t.controls())
             .engine_rpm(t.rpm);
-        let id = self.spawn(aircraft, &spawn);
-        self.flight_mut(id)?.state_mut().wind.set_steady(wind);
-        self.refresh_signals(id)?;
-        Ok((id, t))
+        Ok((self.spawn(aircraft, &spawn), t))
     }
 
     /// Put aircraft `id` back where `spawn` starts it, as [`World::spawn`] would have: the spawn's
