@@ -5,6 +5,7 @@
 //! Run with `cargo test -p pfc --features serde --test rapier_snapshot_bytes`.
 #![cfg(feature = "serde")]
 
+use pfc::math::{Real, Vec3};
 use pfc::prelude::*;
 use pfc::rapier::snapshot::{CHECKSUM_LEN, FORMAT_VERSION, HEADER_LEN, MAGIC, SnapshotError};
 use pfc::rapier::{Spawn, World, WorldSnapshot, presets};
