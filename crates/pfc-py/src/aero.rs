@@ -93,32 +93,26 @@ pub(crate) fn surface_coefficients<'py>(
     let alpha: PyReadonlyArray1<'py, f64> = alpha.extract()?;
     let alpha = alpha.as_slice()?.to_vec();
     let (cl, cd, cm) = guard(|| {
-        if !deflection_deg.is_finite() {
-            return Err(Error::argument(
-                "deflection_deg",
-                format!("must be finite, got {}", arrays::py_float(deflection_deg)),
-            ));
-        }
-        if let Some(bad) = alpha.iter().find(|a| !a.is_finite()) {
-            return Err(Error::argument(
-                "alpha_deg",
-                format!("must be finite, got {}", arrays::py_float(*bad)),
-            ));
-        }
+        // Checked in float32, the precision the coefficients are computed in.
+        let deflection = arrays::narrow("deflection_deg", deflection_deg)?;
+        let alpha = alpha
+            .iter()
+            .map(|a| arrays::narrow("alpha_deg", *a))
+            .collect::<Result<Vec<_>>>()?;
         let (def, _) = definition::aircraft(aircraft)?;
         let i = surface_index(&def, surface)?;
         let mut p = def.surfaces[i].aero_params();
         if let Some(m) = model {
             p.model = lift_model(m)?;
         }
-        let delta = math::rad(deflection_deg as f32);
+        let delta = math::rad(deflection);
         let mut out = (
             Vec::with_capacity(alpha.len()),
             Vec::with_capacity(alpha.len()),
             Vec::with_capacity(alpha.len()),
         );
         for a in &alpha {
-            let c = aero::coefficients(&p, math::rad(*a as f32), delta);
+            let c = aero::coefficients(&p, math::rad(*a), delta);
             out.0.push(c.cl as f64);
             out.1.push(c.cd as f64);
             out.2.push(c.cm as f64);

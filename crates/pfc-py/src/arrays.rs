@@ -21,16 +21,36 @@ pub(crate) fn py_float(v: f64) -> String {
     }
 }
 
-/// A finite float argument as the core's scalar.
+/// A finite float argument as the core's scalar, checked in the precision it is stored in: the
+/// core computes in float32 ([`Real`]), so a float64 finite in Python but above float32's
+/// largest value (about 3.4e38) would become ±inf after the cast; it is refused by name.
 pub(crate) fn finite(name: &str, v: f64) -> Result<Real> {
-    if v.is_finite() {
-        Ok(v as Real)
-    } else {
-        Err(Error::argument(
+    narrow(name, v)
+}
+
+/// `v` as float32, or an error naming `name`: non-finite, or out of float32's range.
+pub(crate) fn narrow(name: impl Into<String>, v: f64) -> Result<Real> {
+    if !v.is_finite() {
+        return Err(Error::argument(
             name,
             format!("must be finite, got {}", py_float(v)),
-        ))
+        ));
     }
+    let x = v as Real;
+    if x.is_finite() {
+        Ok(x)
+    } else {
+        Err(Error::argument(name, out_of_range(v)))
+    }
+}
+
+/// The reason for a float64 that overflows float32.
+pub(crate) fn out_of_range(v: f64) -> String {
+    format!(
+        "out of range: {} does not fit in float32 (|x| <= {:e}), the precision pfc computes in",
+        py_float(v),
+        Real::MAX
+    )
 }
 
 /// A Python sequence or array of exactly `N` finite floats.
@@ -57,12 +77,7 @@ pub(crate) fn floats<const N: usize>(name: &str, obj: &Bound<'_, PyAny>) -> Resu
     let view = ro.as_array();
     let mut out = [0.0; N];
     for (i, v) in view.iter().enumerate() {
-        if !v.is_finite() {
-            return Err(Error::argument(
-                format!("{name}[{i}]"),
-                format!("must be finite, got {}", py_float(*v)),
-            ));
-        }
+        narrow(format!("{name}[{i}]"), *v)?;
         out[i] = *v;
     }
     Ok(out)
@@ -83,7 +98,13 @@ pub(crate) fn quat(name: &str, obj: &Bound<'_, PyAny>) -> Result<Quat> {
     quat_from(name, q)
 }
 
-/// A unit quaternion from `(x, y, z, w)`.
+/// Largest distance from 1 of the norm of a quaternion normalized in float32 that we accept;
+/// beyond it (components whose squares overflow or underflow float32) the quaternion is
+/// normalized in float64 first.
+const UNIT_TOLERANCE: Real = 1.0e-3;
+
+/// A unit quaternion from `(x, y, z, w)` (each finite in float32). A zero or near-zero
+/// quaternion (norm below [`MIN_QUAT_NORM`]) is refused: it has no direction.
 pub(crate) fn quat_from(name: &str, [x, y, z, w]: [f64; 4]) -> Result<Quat> {
     let norm = (x * x + y * y + z * z + w * w).sqrt();
     if norm < MIN_QUAT_NORM {
@@ -92,9 +113,16 @@ pub(crate) fn quat_from(name: &str, [x, y, z, w]: [f64; 4]) -> Result<Quat> {
             format!("a quaternion (x, y, z, w) must not be zero, got norm {norm}"),
         ));
     }
-    Ok(Quat::new_normalize(nalgebra::Quaternion::new(
+    let q = Quat::new_normalize(nalgebra::Quaternion::new(
         w as Real, x as Real, y as Real, z as Real,
-    )))
+    ));
+    let c = q.quaternion().coords;
+    if c.iter().all(|v| v.is_finite()) && (c.norm() - 1.0).abs() <= UNIT_TOLERANCE {
+        return Ok(q);
+    }
+    // The squares left float32's range: normalize in float64, where they fit.
+    let [x, y, z, w] = [x / norm, y / norm, z / norm, w / norm].map(|v| v as Real);
+    Ok(Quat::new_unchecked(nalgebra::Quaternion::new(w, x, y, z)))
 }
 
 /// `(x, y, z, w)` of a quaternion.
@@ -116,7 +144,8 @@ pub(crate) fn array3<'py>(py: Python<'py>, v: &Vec3) -> Bound<'py, PyArray1<f64>
     array(py, [v.x, v.y, v.z])
 }
 
-/// A `[n, k]` float array argument, converted to float32 (any real dtype is accepted).
+/// A `[n, k]` float array argument, converted to float32 (any real dtype is accepted), each value
+/// checked finite in float32 (a float64 1e39 is refused, not turned into inf).
 pub(crate) fn rows<'py>(
     name: &str,
     obj: &Bound<'py, PyAny>,
@@ -124,14 +153,14 @@ pub(crate) fn rows<'py>(
     k: usize,
 ) -> Result<Vec<f32>> {
     let np = obj.py().import("numpy").map_err(internal)?;
-    let arr = np.call_method1("asarray", (obj, "float32")).map_err(|_| {
+    let arr = np.call_method1("asarray", (obj, "float64")).map_err(|_| {
         Error::shape(
             name,
             format!("a float array of shape ({n}, {k})"),
             describe(obj),
         )
     })?;
-    let arr = arr.cast_into::<numpy::PyArrayDyn<f32>>().map_err(|_| {
+    let arr = arr.cast_into::<numpy::PyArrayDyn<f64>>().map_err(|_| {
         Error::shape(
             name,
             format!("a float array of shape ({n}, {k})"),
@@ -147,9 +176,11 @@ pub(crate) fn rows<'py>(
         ));
     }
     let ro = arr.readonly();
-    let out: Vec<f32> = ro.as_array().iter().copied().collect();
-    check_finite(name, &out, k)?;
-    Ok(out)
+    ro.as_array()
+        .iter()
+        .enumerate()
+        .map(|(i, v)| narrow(format!("{name}[{}, {}]", i / k, i % k), *v))
+        .collect()
 }
 
 /// Every value finite; the error names the row and column.

@@ -29,9 +29,10 @@ use crate::error::{Error, Result};
 /// Largest fixed step the bindings accept, s.
 pub(crate) const MAX_DT: f64 = 0.1;
 
-/// A checked `dt` argument, s.
+/// A checked `dt` argument, s: in (0, [`MAX_DT`]] after the cast to float32 (a float64 step such
+/// as 1e-50 is positive but rounds to 0 in float32, the precision the world steps in).
 pub(crate) fn dt_arg(dt: f64) -> Result<Real> {
-    if dt.is_finite() && dt > 0.0 && dt <= MAX_DT {
+    if dt.is_finite() && dt > 0.0 && dt <= MAX_DT && (dt as Real) > 0.0 {
         Ok(dt as Real)
     } else {
         Err(Error::argument(

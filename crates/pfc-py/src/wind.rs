@@ -73,6 +73,10 @@ fn vec3_of(obj: &Bound<'_, PyAny>) -> std::result::Result<Vec3, String> {
             crate::arrays::py_float(*bad)
         ));
     }
+    // Checked in float32, the precision the wind is stored in (1e39 would become inf).
+    if let Some(bad) = v.iter().find(|x| !(**x as Real).is_finite()) {
+        return Err(format!("a component {}", crate::arrays::out_of_range(*bad)));
+    }
     Ok(Vec3::new(v[0] as Real, v[1] as Real, v[2] as Real))
 }
 

@@ -1,0 +1,98 @@
+"""Hardening: every rejected call raises a named ``pfc.PfcError`` and leaves the object unchanged.
+
+One section per defect class: float64 values that do not fit the float32 the core computes in,
+Rust panics reaching Python, rejected calls that still changed state, boolean masks, thread
+counts, trims under the ground, and definitions given as any ``Mapping``.
+"""
+
+from __future__ import annotations
+
+import types
+
+import numpy as np
+import pytest
+
+import pfc
+
+BIG = 1e39  # finite in float64, above float32's largest value (about 3.4e38)
+
+
+def same_state(a: pfc.types.State, b: pfc.types.State) -> bool:  # type: ignore[name-defined]
+    return all(np.array_equal(np.asarray(a[k]), np.asarray(b[k])) for k in a)
+
+
+# 1. Finite in float64 but not in float32 -------------------------------------------------------
+
+
+def test_dt_that_rounds_to_zero_in_float32_is_refused() -> None:
+    with pytest.raises(pfc.ArgumentError, match="^dt: ") as e:
+        pfc.Sim(dt=1e-50)
+    assert e.value.argument == "dt"
+    with pytest.raises(pfc.ArgumentError, match="^dt: "):
+        pfc.Fleet(n=2, dt=1e-50)
+
+
+def test_sim_set_state_out_of_float32_range() -> None:
+    sim = pfc.Sim()
+    before = sim.state
+    with pytest.raises(pfc.ArgumentError, match=r"^position\[0\]: out of range: 1e39 does not fit in float32") as e:
+        sim.set_state(position=(BIG, 0.0, 0.0))
+    assert e.value.argument == "position[0]"
+    with pytest.raises(pfc.ArgumentError, match=r"^velocity\[2\]: out of range"):
+        sim.set_state(velocity=(0.0, 0.0, -BIG))
+    with pytest.raises(pfc.ArgumentError, match=r"^attitude: a quaternion .* must not be zero"):
+        sim.set_state(attitude=(1e-30, 0.0, 0.0, 0.0))
+    assert same_state(sim.state, before)
+
+
+def test_huge_quaternion_is_normalized_not_zeroed() -> None:
+    sim = pfc.Sim()
+    sim.set_state(attitude=(1e20, 1e20, 1e20, 1e20))
+    q = np.asarray(sim.state["attitude"])
+    assert np.allclose(q, [0.5, 0.5, 0.5, 0.5], atol=1e-6)
+
+
+def test_controls_out_of_float32_range() -> None:
+    sim = pfc.Sim()
+    before = sim.controls
+    with pytest.raises(pfc.ArgumentError, match="^pitch: out of range") as e:
+        sim.set_controls(pitch=BIG)
+    assert e.value.argument == "pitch"
+    assert sim.controls == before
+
+
+def test_free_functions_out_of_float32_range() -> None:
+    with pytest.raises(pfc.ArgumentError, match="^speed: out of range"):
+        pfc.wind_from(BIG, 0.0)
+    with pytest.raises(pfc.ArgumentError, match="^from_deg: out of range"):
+        pfc.wind_from(5.0, -BIG)
+    with pytest.raises(pfc.ArgumentError, match="^heading_deg: out of range"):
+        pfc.attitude(BIG)
+    with pytest.raises(pfc.ArgumentError, match="^alpha_deg: out of range"):
+        pfc.surface_coefficients("trainer", 0, [0.0, BIG])
+    with pytest.raises(pfc.ArgumentError, match="^deflection_deg: out of range"):
+        pfc.surface_coefficients("trainer", 0, [0.0], deflection_deg=BIG)
+
+
+def test_wind_out_of_float32_range() -> None:
+    with pytest.raises(pfc.WindError, match="out of range: 1e39 does not fit in float32"):
+        pfc.Sim(wind=(BIG, 0.0, 0.0))
+    with pytest.raises(pfc.WindError, match="out of range"):
+        pfc.Fleet(n=2, wind=(0.0, BIG, 0.0))
+
+
+def test_fleet_set_state_out_of_float32_range() -> None:
+    f = pfc.Fleet(n=2)
+    before = f.observations.copy()
+    with pytest.raises(pfc.ArgumentError, match=r"^position\[1, 0\]: out of range") as e:
+        f.set_state(position=[[0.0, 100.0, 0.0], [BIG, 100.0, 0.0]])
+    assert e.value.argument == "position[1, 0]"
+    assert np.array_equal(f.observations, before)
+
+
+def test_trim_out_of_float32_range() -> None:
+    sim = pfc.Sim()
+    with pytest.raises(pfc.ArgumentError, match="^airspeed: out of range"):
+        sim.trim(airspeed=BIG)
+
+
