@@ -96,3 +96,91 @@ def test_trim_out_of_float32_range() -> None:
         sim.trim(airspeed=BIG)
 
 
+# 2. Rust panics reaching Python ----------------------------------------------------------------
+
+
+def test_fleet_too_large_is_refused_up_front() -> None:
+    with pytest.raises(pfc.ArgumentError, match=r"^n: must be <= 1048576 aircraft") as e:
+        pfc.Fleet(n=2**40)
+    assert e.value.argument == "n"
+
+
+@pytest.mark.parametrize(
+    "alias",
+    [
+        lambda c: c[:],
+        lambda c: c.view(),
+        lambda c: c.reshape(4, 5),
+        lambda c: c,
+    ],
+)
+def test_step_with_a_view_of_the_fleets_own_controls(alias) -> None:  # type: ignore[no-untyped-def]
+    f = pfc.Fleet(n=4)
+    f.controls[:, 3] = 0.5  # throttle
+    f.step(alias(f.controls))
+    assert np.all(f.controls[:, 3] == 0.5)
+    assert f.steps == 1
+
+
+def test_step_with_a_view_rejected_leaves_controls() -> None:
+    f = pfc.Fleet(n=4)
+    with pytest.raises(pfc.ShapeError):
+        f.step(f.controls[:2])
+    assert np.all(f.controls == 0.0) and f.steps == 0
+
+
+# 3. A rejected call still changes state --------------------------------------------------------
+
+
+def test_fleet_set_state_bad_row_moves_nothing() -> None:
+    f = pfc.Fleet(n=3)
+    before = f.observations.copy()
+    att = np.array([[0.0, 0.0, 0.0, 1.0], [0.0, 0.0, 0.0, 1.0], [0.0, 0.0, 0.0, 0.0]])
+    with pytest.raises(pfc.ArgumentError, match=r"^attitude\[2\]: a quaternion") as e:
+        f.set_state(position=[[0.0, 500.0, 0.0]] * 3, attitude=att)
+    assert e.value.argument == "attitude[2]"
+    assert np.array_equal(f.observations, before)
+
+
+# 4. Boolean masks ------------------------------------------------------------------------------
+
+
+def test_reset_with_a_boolean_mask() -> None:
+    f = pfc.Fleet(n=4)
+    f.set_state(position=[[0.0, 500.0, 0.0]] * 4)
+    f.reset(np.array([False, False, True, True]))
+    y = f.observations[:, 1]
+    assert y[0] == 500.0 and y[1] == 500.0
+    assert y[2] < 10.0 and y[3] < 10.0
+
+
+def test_set_state_with_a_boolean_mask() -> None:
+    f = pfc.Fleet(n=4)
+    f.set_state(position=[[0.0, 300.0, 0.0]] * 2, indices=[False, True, False, True])
+    y = f.observations[:, 1]
+    assert y[1] == 300.0 and y[3] == 300.0
+    assert y[0] < 10.0 and y[2] < 10.0
+
+
+def test_boolean_mask_of_wrong_length_is_refused() -> None:
+    f = pfc.Fleet(n=4)
+    f.set_state(position=[[0.0, 500.0, 0.0]] * 4)
+    before = f.observations.copy()
+    with pytest.raises(pfc.ArgumentError, match="^indices: a boolean mask must have one entry") as e:
+        f.reset(np.array([True, False, True]))
+    assert e.value.argument == "indices"
+    with pytest.raises(pfc.ArgumentError, match="^indices: "):
+        f.set_state(position=[[0.0, 1.0, 0.0]], indices=[True])
+    assert np.array_equal(f.observations, before)
+
+
+# 5. Threads ------------------------------------------------------------------------------------
+
+
+def test_threads_are_capped() -> None:
+    with pytest.raises(pfc.ArgumentError, match=r"^threads: must be in 1\.\.=256") as e:
+        pfc.Fleet(n=4, threads=100000)
+    assert e.value.argument == "threads"
+    assert pfc.Fleet(n=4, threads=2).threads == 2
+
+

@@ -36,6 +36,7 @@ use crate::arrays;
 use crate::chunk::{CONTROL_COLUMNS, CTRL, Chunk, OBS, Work, grid_offset};
 use crate::definition;
 use crate::error::{Error, Result, guard, guard_py};
+use crate::fleet_args;
 use crate::flight::{self, Locked};
 use crate::signals;
 use crate::snapshot::Snapshot;
@@ -142,13 +143,15 @@ impl Fleet {
         Ok(())
     }
 
-    /// Copy a `controls` argument into the controls array, after checking it. Returns `false` when
-    /// `controls` is the controls array itself (nothing checked).
-    fn load_controls(&self, py: Python<'_>, controls: &Bound<'_, PyAny>) -> Result<bool> {
-        let mine = self.controls.bind(py);
-        if controls.is(mine) {
-            return Ok(false);
-        }
+    /// Copy a `controls` argument (not the controls array itself) into `out`, check it, then
+    /// into the controls array. The argument may be a view of the controls array (`controls[:]`,
+    /// `.view()`, `.reshape(...)`): it is read completely before the array is written.
+    fn load_controls(
+        &self,
+        py: Python<'_>,
+        controls: &Bound<'_, PyAny>,
+        out: &mut Vec<f32>,
+    ) -> Result<()> {
         let expected = format!("float32 array of shape ({}, {CTRL})", self.n);
         let arr = controls
             .cast::<PyArray2<f32>>()
@@ -160,18 +163,31 @@ impl Fleet {
                 format!("float32 {}", arrays::shape_str(arr.shape())),
             ));
         }
-        let src = arr.readonly();
-        // Checked before the copy, so a rejected array leaves the controls in force untouched.
-        match src.as_slice() {
-            Ok(values) => arrays::check_finite("controls", values, CTRL)?,
-            Err(_) => {
-                let values: Vec<f32> = src.as_array().iter().copied().collect();
-                arrays::check_finite("controls", &values, CTRL)?;
+        out.clear();
+        {
+            let src = arr
+                .try_readonly()
+                .map_err(|e| Error::argument("controls", format!("cannot be read now: {e}")))?;
+            match src.as_slice() {
+                Ok(values) => out.extend_from_slice(values),
+                Err(_) => out.extend(src.as_array().iter().copied()),
             }
         }
-        let mut dst = mine.readwrite();
-        dst.as_array_mut().assign(&src.as_array());
-        Ok(true)
+        // Checked before the copy, so a rejected array leaves the controls in force untouched.
+        arrays::check_finite("controls", out, CTRL)?;
+        let mine = self.controls.bind(py);
+        let mut dst = mine.try_readwrite().map_err(|e| {
+            Error::argument(
+                "controls",
+                format!("the controls array cannot be written: {e}"),
+            )
+        })?;
+        dst.as_slice_mut()
+            .map_err(|e| Error::Internal {
+                reason: e.to_string(),
+            })?
+            .copy_from_slice(out);
+        Ok(())
     }
 
     /// Copy the controls array into `out` (the steps run without the interpreter, while Python
@@ -201,32 +217,9 @@ impl Fleet {
         }
     }
 
-    /// Fleet indices from an `indices` argument (all when `None`).
+    /// Fleet indices from an `indices` argument (see [`fleet_args::indices`]).
     fn indices(&self, indices: Option<&Bound<'_, PyAny>>) -> Result<Vec<usize>> {
-        let Some(obj) = indices else {
-            return Ok((0..self.n).collect());
-        };
-        let list: Vec<i64> = obj
-            .py()
-            .import("numpy")
-            .and_then(|np| np.call_method1("asarray", (obj,)))
-            .and_then(|a| a.call_method1("reshape", (-1,)))
-            .and_then(|a| a.call_method0("tolist"))
-            .and_then(|l| l.extract())
-            .map_err(|_| Error::argument("indices", "expected a sequence of integers"))?;
-        list.into_iter()
-            .map(|i| {
-                if i >= 0 && (i as usize) < self.n {
-                    Ok(i as usize)
-                } else {
-                    Err(Error::AircraftIndex {
-                        argument: "indices",
-                        index: i,
-                        count: Some(self.n),
-                    })
-                }
-            })
-            .collect()
+        fleet_args::indices(indices, self.n)
     }
 
     fn run_parallel(
@@ -291,29 +284,11 @@ impl Fleet {
                 Some(obj) => Arc::new(definition::aircraft(obj)?.1),
                 None => Arc::new(pfc_rapier::presets::trainer()),
             };
-            if n < 1 {
-                return Err(Error::argument("n", format!("must be >= 1, got {n}")));
-            }
+            let n = fleet_args::n_arg(n)?;
             let dt = flight::dt_arg(dt)?;
             let seed = flight::seed_arg(seed)?;
-            let (threads, pool) = match threads {
-                None => (rayon::current_num_threads(), None),
-                Some(t) if t >= 1 => {
-                    let pool = rayon::ThreadPoolBuilder::new()
-                        .num_threads(t as usize)
-                        .thread_name(|i| format!("pfc-fleet-{i}"))
-                        .build()
-                        .map_err(|e| Error::argument("threads", e.to_string()))?;
-                    (t as usize, Some(Arc::new(pool)))
-                }
-                Some(t) => {
-                    return Err(Error::argument(
-                        "threads",
-                        format!("must be >= 1 or None (all cores), got {t}"),
-                    ));
-                }
-            };
-            Ok((a, n as usize, dt, seed, threads, pool))
+            let (threads, pool) = fleet_args::threads_arg(threads)?;
+            Ok((a, n, dt, seed, threads, pool.map(Arc::new)))
         })?;
         let signal_columns: Vec<String> = signals::names_and_units(a.engine_count())
             .into_iter()
@@ -368,12 +343,12 @@ impl Fleet {
         if n < 0 {
             return Err(Error::argument("n", format!("must be >= 0, got {n}")).into());
         }
-        let checked = match controls {
-            Some(c) => self.load_controls(py, c)?,
-            None => false,
-        };
         let mut ctrl = std::mem::take(&mut self.ctrl_buf);
-        if let Err(e) = self.copy_controls(py, &mut ctrl, checked) {
+        let loaded = match controls {
+            Some(c) if !c.is(self.controls.bind(py)) => self.load_controls(py, c, &mut ctrl),
+            _ => self.copy_controls(py, &mut ctrl, false),
+        };
+        if let Err(e) = loaded {
             self.ctrl_buf = ctrl;
             return Err(e.into());
         }
@@ -427,7 +402,8 @@ impl Fleet {
         flight::trim_dict(py, &t)
     }
 
-    /// Start again: every aircraft (or only those in `indices`) back on its grid spot at rest, its
+    /// Start again: every aircraft (or only those in `indices`: integers, or a boolean mask of
+    /// length N) back on its grid spot at rest, its
     /// controls zeroed; `seed` changes the gust seeds (aircraft i gets the phase of seed + i).
     #[pyo3(signature = (indices=None, *, seed=None))]
     fn reset(
@@ -472,7 +448,8 @@ impl Fleet {
     }
 
     /// Teleport aircraft: `position`, `velocity`, `angular_velocity` are [K, 3] and `attitude`
-    /// [K, 4] (x, y, z, w), for the K aircraft in `indices` (all N when omitted).
+    /// [K, 4] (x, y, z, w), for the K aircraft in `indices` (integers, or a boolean mask of
+    /// length N; all N when omitted). Every row is checked before any aircraft moves.
     #[pyo3(signature = (*, position=None, velocity=None, attitude=None, angular_velocity=None, indices=None))]
     fn set_state(
         &mut self,
@@ -501,21 +478,25 @@ impl Fleet {
             x.as_ref()
                 .map(|x| Vec3::new(x[3 * r], x[3 * r + 1], x[3 * r + 2]))
         };
+        // Every row is checked before any aircraft moves: a rejected call leaves the Fleet as it was.
+        let mut rows = Vec::with_capacity(k);
+        for r in 0..k {
+            let attitude = match &q {
+                Some(q) => Some(arrays::quat_from(
+                    &format!("attitude[{r}]"),
+                    [q[4 * r], q[4 * r + 1], q[4 * r + 2], q[4 * r + 3]].map(f64::from),
+                )?),
+                None => None,
+            };
+            rows.push(flight::StateArgs {
+                position: v3(&p, r),
+                velocity: v3(&v, r),
+                attitude,
+                angular_velocity: v3(&w, r),
+            });
+        }
         guard(|| {
-            for (r, &i) in which.iter().enumerate() {
-                let attitude = match &q {
-                    Some(q) => Some(arrays::quat_from(
-                        "attitude",
-                        [q[4 * r], q[4 * r + 1], q[4 * r + 2], q[4 * r + 3]].map(f64::from),
-                    )?),
-                    None => None,
-                };
-                let args = flight::StateArgs {
-                    position: v3(&p, r),
-                    velocity: v3(&v, r),
-                    attitude,
-                    angular_velocity: v3(&w, r),
-                };
+            for (args, &i) in rows.iter().zip(&which) {
                 let (world, id) =
                     Self::locate(self.chunks.get_mut(), i).ok_or(Error::AircraftIndex {
                         argument: "indices",

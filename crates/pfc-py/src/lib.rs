@@ -37,6 +37,7 @@ mod chunk;
 mod definition;
 mod error;
 mod fleet;
+mod fleet_args;
 mod flight;
 mod pilot;
 mod signals;
