@@ -184,3 +184,20 @@ def test_threads_are_capped() -> None:
     assert pfc.Fleet(n=4, threads=2).threads == 2
 
 
+# 6. Trim under the ground ----------------------------------------------------------------------
+
+
+def test_trim_under_the_ground_is_refused() -> None:
+    sim = pfc.Sim()
+    before = sim.state
+    with pytest.raises(pfc.ArgumentError, match="^altitude: must be above the ground") as e:
+        sim.trim(altitude=-100.0)
+    assert e.value.argument == "altitude"
+    assert same_state(sim.state, before)
+    f = pfc.Fleet(n=2)
+    obs = f.observations.copy()
+    with pytest.raises(pfc.ArgumentError, match="^altitude: must be above the ground"):
+        f.trim(altitude=-100.0)
+    assert np.array_equal(f.observations, obs)
+
+

@@ -99,6 +99,18 @@ pub(crate) fn solve_trim(aircraft: &Aircraft, airspeed: f64, altitude: f64) -> R
             format!("must be > 0 m/s, got {airspeed}"),
         ));
     }
+    // The trim is solved in free air: an altitude with the gear in (or under) the runway would
+    // start the aircraft inside the ground.
+    let ground = gear_height(aircraft);
+    if h < ground {
+        return Err(Error::argument(
+            "altitude",
+            format!(
+                "must be above the ground: at least {ground} m (the aircraft's gear height over \
+                 the runway), got {altitude}"
+            ),
+        ));
+    }
     trim::level(aircraft, v, h).map_err(Error::from)
 }
 
