@@ -201,3 +201,14 @@ def test_trim_under_the_ground_is_refused() -> None:
     assert np.array_equal(f.observations, obs)
 
 
+# 7. Any Mapping --------------------------------------------------------------------------------
+
+
+def test_definition_as_any_mapping() -> None:
+    d = pfc.aircraft_definition("trainer")
+    proxy = types.MappingProxyType(d)
+    sim = pfc.Sim(proxy)
+    assert sim.definition() == pfc.Sim(d).definition()
+    surfaces = [types.MappingProxyType(s) for s in d["surfaces"]]
+    nested = types.MappingProxyType({**d, "surfaces": surfaces})
+    assert pfc.aircraft_definition(nested) == pfc.aircraft_definition(d)

@@ -13,7 +13,7 @@ use std::path::PathBuf;
 
 use pfc_core::aircraft::AircraftDef;
 use pyo3::prelude::*;
-use pyo3::types::{PyBool, PyDict, PyFloat, PyInt, PyList, PyString, PyTuple};
+use pyo3::types::{PyBool, PyDict, PyFloat, PyInt, PyList, PyMapping, PyString, PyTuple};
 
 use crate::error::{Error, Result};
 
@@ -59,7 +59,8 @@ fn to_toml(obj: &Bound<'_, PyAny>, path: &str) -> Result<Option<toml::Value>> {
     if let Ok(s) = obj.cast::<PyString>() {
         return Ok(Some(toml::Value::String(s.to_string())));
     }
-    if let Ok(d) = obj.cast::<PyDict>() {
+    if let Some(d) = as_dict(obj)? {
+        let d = &d;
         let mut t = toml::Table::new();
         for (k, v) in d.iter() {
             let key: String = k.extract().map_err(|_| {
@@ -180,12 +181,36 @@ fn from_name(name: &str) -> Result<AircraftDef> {
     }
 }
 
+/// `obj` as a dict when it is any `collections.abc.Mapping` (a dict itself, or a copy of e.g. a
+/// `types.MappingProxyType`), `None` otherwise.
+fn as_dict<'py>(obj: &Bound<'py, PyAny>) -> Result<Option<Bound<'py, PyDict>>> {
+    if let Ok(d) = obj.cast::<PyDict>() {
+        return Ok(Some(d.clone()));
+    }
+    if obj.cast::<PyMapping>().is_err() {
+        return Ok(None);
+    }
+    let d = PyDict::new(obj.py());
+    let items = obj
+        .call_method0("items")
+        .and_then(|it| it.try_iter())
+        .map_err(|e| Error::argument("aircraft", format!("cannot read the mapping: {e}")))?;
+    for item in items {
+        let (k, v): (Bound<'py, PyAny>, Bound<'py, PyAny>) = item
+            .and_then(|i| i.extract())
+            .map_err(|e| Error::argument("aircraft", format!("cannot read the mapping: {e}")))?;
+        d.set_item(k, v)
+            .map_err(|e| Error::argument("aircraft", format!("cannot read the mapping: {e}")))?;
+    }
+    Ok(Some(d))
+}
+
 /// The unvalidated definition an `aircraft` argument describes.
 pub(crate) fn definition(obj: &Bound<'_, PyAny>) -> Result<AircraftDef> {
     if let Ok(s) = obj.cast::<PyString>() {
         return from_name(&s.to_string());
     }
-    if let Ok(d) = obj.cast::<PyDict>() {
+    if let Some(d) = as_dict(obj)? {
         return match to_toml(d.as_any(), "")? {
             Some(toml::Value::Table(t)) => from_table(t, None),
             _ => Err(Error::argument("aircraft", "expected a dict")),
