@@ -139,11 +139,7 @@ pub fn insert_trimmed(
 ) -> Result<(AircraftBody, Trim), Error> {
     let aircraft: Arc<Aircraft> = aircraft.into();
     let t = trim::level(&aircraft, airspeed_ms, position.y)?;
-    let body = trimmed_body_state(position, heading_deg, &t);
-    let spawn = Spawn::new(AircraftPose::new(body.position, body.orientation))
-        .velocity(body.linear_velocity)
-        .controls(t.controls())
-        .engine_rpm(t.rpm);
+    let spawn = trimmed_spawn(&trimmed_body_state(position, heading_deg, &t), &t);
     let mut inserted = insert_aircraft(bodies, colliders, aircraft, &spawn);
     inserted.flight.settle_trimmed(&t);
     Ok((inserted, t))
@@ -162,6 +158,16 @@ pub fn trimmed_body_state(position: Vec3, heading_deg: Real, t: &Trim) -> BodySt
         linear_velocity: level * t.airspeed_ms,
         angular_velocity: Vec3::zeros(),
     }
+}
+
+/// The [`Spawn`] of a trimmed start: the pose and velocity of `body` (from
+/// [`trimmed_body_state`], plus any wind), the trim's controls and its engine RPM. One recipe for
+/// [`insert_trimmed`] and [`World::spawn_trimmed`](crate::World::spawn_trimmed).
+pub(crate) fn trimmed_spawn(body: &BodyState, t: &Trim) -> Spawn {
+    Spawn::new(AircraftPose::new(body.position, body.orientation))
+        .velocity(body.linear_velocity)
+        .controls(t.controls())
+        .engine_rpm(t.rpm)
 }
 
 /// Insert the body of `aircraft` at `spawn` from `builder` (dynamic, or kinematic on a replica)

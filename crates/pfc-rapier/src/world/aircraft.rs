@@ -103,11 +103,7 @@ impl World {
         let t = trim::level(&aircraft, airspeed_ms, position.y)?;
         let mut body = scene::trimmed_body_state(position, heading_deg, &t);
         body.linear_velocity += self.steady_wind_at(&aircraft, position);
-        let spawn = Spawn::new(AircraftPose::new(body.position, body.orientation))
-            .velocity(body.linear_velocity)
-            .controls(t.controls())
-            .engine_rpm(t.rpm);
-        Ok((self.spawn(aircraft, &spawn), t))
+        Ok((self.spawn(aircraft, &scene::trimmed_spawn(&body, &t)), t))
     }
 
     /// Put aircraft `id` back where `spawn` starts it, as [`World::spawn`] would have: the spawn's
