@@ -52,6 +52,7 @@ from .errors import (
     WindError,
     SnapshotError,
     TrimError,
+    BusyError,
     InternalError,
 )
 from ._pfc import (
@@ -96,5 +97,6 @@ __all__ = [
     "WindError",
     "SnapshotError",
     "TrimError",
+    "BusyError",
     "InternalError",
 ]

@@ -25,6 +25,7 @@ __all__ = [
     "WindError",
     "SnapshotError",
     "TrimError",
+    "BusyError",
     "InternalError",
     "Sim",
     "Fleet",
@@ -86,6 +87,7 @@ from pfc.errors import (
     WindError as WindError,
     SnapshotError as SnapshotError,
     TrimError as TrimError,
+    BusyError as BusyError,
     InternalError as InternalError,
 )
 
@@ -155,7 +157,12 @@ class _Simulation(Protocol):
 
 @final
 class Sim(_Simulation):
-    """One world with a ground and runway, one aircraft or more, and a wind."""
+    """One world with a ground and runway, one aircraft or more, and a wind.
+
+    One call at a time: a call made while another runs (from the wind callback, or from another
+    thread while ``step`` has released the interpreter) raises ``BusyError``. A long ``step`` or
+    ``run`` stops on Ctrl-C at a step boundary (``KeyboardInterrupt``).
+    """
 
     def __new__(
         cls,
@@ -228,7 +235,13 @@ class Sim(_Simulation):
 
 @final
 class Fleet(_Simulation):
-    """N aircraft of one type, stepped together on every core."""
+    """N aircraft of one type, stepped together on every core.
+
+    One call at a time: a call from another thread while ``step`` runs raises ``BusyError``. A
+    long ``step`` stops on Ctrl-C with every aircraft at the same step and the arrays filled for
+    it. A call that must write ``controls``, ``observations`` or ``signal_array`` after it was
+    made read-only (or reinterpreted in place) raises ``ArgumentError`` naming it.
+    """
 
     def __new__(
         cls,

@@ -16,6 +16,7 @@ Rust error variant maps to one of them in one ``match`` without a catch-all arm,
     ├── WindError(PfcError, ValueError)                                a bad wind or wind callable
     ├── SnapshotError(PfcError, ValueError)                            a snapshot that does not fit
     ├── TrimError(PfcError, RuntimeError)                              no trimmed flight found
+    ├── BusyError(PfcError, RuntimeError)                              called while its own call runs
     └── InternalError(PfcError, RuntimeError)                          a bug: a caught Rust panic
 
 Each class also derives from the built-in exception a caller would catch without knowing pfc
@@ -36,6 +37,7 @@ __all__ = [
     "WindError",
     "SnapshotError",
     "TrimError",
+    "BusyError",
     "InternalError",
 ]
 
@@ -99,6 +101,16 @@ class SnapshotError(PfcError, ValueError):
 
 class TrimError(PfcError, RuntimeError):
     """No trimmed level flight found at the requested airspeed and altitude."""
+
+
+class BusyError(PfcError, RuntimeError):
+    """A ``Sim`` or ``Fleet`` called while one of its own calls is still running.
+
+    Either from inside that call (its wind callback reads ``sim.state`` or calls ``sim.step()``;
+    a signal handler touches the Fleet between the chunks of a long ``step``), or from another
+    thread while it steps with the interpreter released. Nothing was changed by the refused call;
+    the running one goes on. The message names the class (``Sim is busy: ...``).
+    """
 
 
 class InternalError(PfcError, RuntimeError):

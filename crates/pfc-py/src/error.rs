@@ -83,6 +83,12 @@ pub(crate) enum Error {
         /// What is wrong.
         reason: String,
     },
+    /// A `Sim` or `Fleet` called while one of its own calls is still running: from its wind
+    /// callback, or from another thread while it steps with the interpreter released.
+    Busy {
+        /// The class: `Sim` or `Fleet`.
+        object: &'static str,
+    },
     /// A Rust panic, caught at the boundary. Always a bug in pfc.
     Internal {
         /// The panic message.
@@ -168,6 +174,11 @@ impl Error {
             Error::Wind { reason } => format!("wind: {reason}"),
             Error::Snapshot { reason } => format!("snapshot: {reason}"),
             Error::Trim { reason } => format!("trim: {reason}"),
+            Error::Busy { object } => format!(
+                "{object} is busy: it was called while one of its own calls runs (from its wind \
+                 callback, a signal handler, or another thread while it steps); a {object} runs \
+                 one call at a time, so wait for that call to return"
+            ),
             Error::Internal { reason } => {
                 format!("internal error (a bug in pfc, please report it): {reason}")
             }
@@ -265,6 +276,7 @@ impl Error {
             Error::Wind { .. } => "WindError",
             Error::Snapshot { .. } => "SnapshotError",
             Error::Trim { .. } => "TrimError",
+            Error::Busy { .. } => "BusyError",
             Error::Internal { .. } => "InternalError",
         }
     }
@@ -281,6 +293,7 @@ impl Error {
             Error::Wind { .. } => "Wind",
             Error::Snapshot { .. } => "Snapshot",
             Error::Trim { .. } => "Trim",
+            Error::Busy { .. } => "Busy",
             Error::Internal { .. } => "Internal",
         }
     }
@@ -288,7 +301,7 @@ impl Error {
     /// One error of each variant (for `_ERROR_CLASSES`). The Python test checks that every class
     /// of `pfc.errors` but `PfcError` is raised by one of them, so a class without a variant, or a
     /// variant missing here, fails the test.
-    fn one_of_each() -> [Error; 10] {
+    fn one_of_each() -> [Error; 11] {
         let s = String::new;
         [
             Error::Definition {
@@ -315,6 +328,7 @@ impl Error {
             Error::Wind { reason: s() },
             Error::Snapshot { reason: s() },
             Error::Trim { reason: s() },
+            Error::Busy { object: "Sim" },
             Error::Internal { reason: s() },
         ]
     }
@@ -352,6 +366,7 @@ impl Error {
             Error::Wind { .. }
             | Error::Snapshot { .. }
             | Error::Trim { .. }
+            | Error::Busy { .. }
             | Error::Internal { .. } => vec![],
         })
     }
