@@ -11,6 +11,11 @@ use crate::arrays;
 use crate::definition;
 use crate::error::{Error, Result, guard};
 
+/// Most angles of attack in one `surface_coefficients` call: a million angles make three float64
+/// arrays of 8 MB each; the limit is checked before `alpha_deg` is read, so a sequence that
+/// claims 10¹² angles is refused at once.
+pub(crate) const MAX_ANGLES: usize = 1 << 20;
+
 /// The lift model named by a `model` argument.
 pub(crate) fn lift_model(name: &str) -> Result<LiftModel> {
     match name {
@@ -86,12 +91,21 @@ pub(crate) fn surface_coefficients<'py>(
     model: Option<&str>,
     deflection_deg: f64,
 ) -> PyResult<CoefficientArrays<'py>> {
+    arrays::check_len("alpha_deg", alpha_deg, MAX_ANGLES, "angles (MAX_ANGLES)")?;
     let np = py.import("numpy")?;
+    let not_floats = |_| {
+        Error::argument(
+            "alpha_deg",
+            format!("expected floats, got {}", arrays::describe(alpha_deg)),
+        )
+    };
     let alpha = np
-        .call_method1("asarray", (alpha_deg, "float64"))?
-        .call_method1("reshape", (-1,))?;
-    let alpha: PyReadonlyArray1<'py, f64> = alpha.extract()?;
-    let alpha = alpha.as_slice()?.to_vec();
+        .call_method1("asarray", (alpha_deg, "float64"))
+        .and_then(|a| a.call_method1("reshape", (-1,)))
+        .map_err(not_floats)?;
+    let alpha: PyReadonlyArray1<'py, f64> = alpha.extract().map_err(not_floats)?;
+    // Any layout: a strided view (`angles[::2]`) is read element by element.
+    let alpha: Vec<f64> = alpha.as_array().iter().copied().collect();
     let (cl, cd, cm) = guard(|| {
         // Checked in float32, the precision the coefficients are computed in.
         let deflection = arrays::narrow("deflection_deg", deflection_deg)?;

@@ -53,8 +53,76 @@ pub(crate) fn out_of_range(v: f64) -> String {
     )
 }
 
+/// The length `obj` claims (`len(obj)`, or `size` for a numpy array), read without iterating;
+/// `None` for an object without one. A claim is not a promise: `range(10**12)` claims 10¹² items,
+/// and so does `np.broadcast_to(0.0, 10**12)`, which takes 8 bytes. A conversion that trusted it
+/// (pyo3's `Vec` extraction reserves room for `len` items first) would ask for terabytes and
+/// abort the process, so every sequence argument is checked with [`check_len`] first.
+pub(crate) fn claimed_len(obj: &Bound<'_, PyAny>) -> Option<usize> {
+    if let Ok(size) = obj.getattr("size")
+        && let Ok(size) = size.extract::<usize>()
+        && obj.hasattr("shape").unwrap_or(false)
+    {
+        return Some(size);
+    }
+    obj.len().ok()
+}
+
+/// An error unless `obj` claims at most `max` items (see [`claimed_len`]); `what` says what the
+/// items are, e.g. `engine numbers (MAX_ENGINES)`.
+pub(crate) fn check_len(name: &str, obj: &Bound<'_, PyAny>, max: usize, what: &str) -> Result<()> {
+    match claimed_len(obj) {
+        Some(n) if n > max => Err(Error::argument(
+            name,
+            format!("expected at most {max} {what}, got {}", describe(obj)),
+        )),
+        _ => Ok(()),
+    }
+}
+
+/// A sequence (or any iterable) of at most `max` integers. The length is checked before any item
+/// is read, and the items are read one by one, so an iterable that claims no length (or a wrong
+/// one) still cannot make the list longer than `max`.
+pub(crate) fn ints(name: &str, obj: &Bound<'_, PyAny>, max: usize) -> Result<Vec<i64>> {
+    let expected = || {
+        Error::argument(
+            name,
+            format!(
+                "expected a sequence of at most {max} integers, got {}",
+                describe(obj)
+            ),
+        )
+    };
+    if obj.is_instance_of::<pyo3::types::PyString>() {
+        return Err(expected());
+    }
+    check_len(name, obj, max, "integers")?;
+    let mut out = Vec::new();
+    for (i, item) in obj.try_iter().map_err(|_| expected())?.enumerate() {
+        if i == max {
+            return Err(expected());
+        }
+        let item = item.map_err(|e| Error::argument(name, format!("cannot be read: {e}")))?;
+        out.push(item.extract::<i64>().map_err(|_| {
+            Error::argument(
+                format!("{name}[{i}]"),
+                format!("expected an integer, got {}", describe(&item)),
+            )
+        })?);
+    }
+    Ok(out)
+}
+
 /// A Python sequence or array of exactly `N` finite floats.
 pub(crate) fn floats<const N: usize>(name: &str, obj: &Bound<'_, PyAny>) -> Result<[f64; N]> {
+    // A sequence that claims another length is refused before numpy reads (or allocates) it.
+    if claimed_len(obj).is_some_and(|n| n != N) {
+        return Err(Error::shape(
+            name,
+            format!("{N} floats (shape ({N},))"),
+            describe(obj),
+        ));
+    }
     let np = obj.py().import("numpy").map_err(internal)?;
     let arr = np.call_method1("asarray", (obj, "float64")).map_err(|_| {
         Error::argument(
@@ -73,7 +141,7 @@ pub(crate) fn floats<const N: usize>(name: &str, obj: &Bound<'_, PyAny>) -> Resu
             format!("shape {}", shape_str(&shape)),
         ));
     }
-    let ro = arr.readonly();
+    let ro = arr.try_readonly().map_err(|e| unreadable(name, e))?;
     let view = ro.as_array();
     let mut out = [0.0; N];
     for (i, v) in view.iter().enumerate() {
@@ -152,6 +220,15 @@ pub(crate) fn rows<'py>(
     n: usize,
     k: usize,
 ) -> Result<Vec<f32>> {
+    // A sequence that claims the wrong number of items is refused before numpy reads (or
+    // allocates) it.
+    if claimed_len(obj).is_some_and(|len| len != n * k && len != n) {
+        return Err(Error::shape(
+            name,
+            format!("a float array of shape ({n}, {k})"),
+            describe(obj),
+        ));
+    }
     let np = obj.py().import("numpy").map_err(internal)?;
     let arr = np.call_method1("asarray", (obj, "float64")).map_err(|_| {
         Error::shape(
@@ -175,7 +252,7 @@ pub(crate) fn rows<'py>(
             format!("shape {}", shape_str(&shape)),
         ));
     }
-    let ro = arr.readonly();
+    let ro = arr.try_readonly().map_err(|e| unreadable(name, e))?;
     ro.as_array()
         .iter()
         .enumerate()
@@ -228,6 +305,11 @@ pub(crate) fn describe(obj: &Bound<'_, PyAny>) -> String {
         .name()
         .map(|s| s.to_string())
         .unwrap_or_else(|_| "an object".into())
+}
+
+/// A numpy array argument that Rust code (another pfc call, in another thread) is writing now.
+fn unreadable(name: &str, e: numpy::BorrowError) -> Error {
+    Error::argument(name, format!("cannot be read now: {e}"))
 }
 
 /// A float32 `[n, k]` array of zeros.

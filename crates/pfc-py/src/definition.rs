@@ -8,6 +8,12 @@
 //!
 //! Every error names the field by its path, the way the core's validation does:
 //! `surfaces[3].chord: must be > 0, got -1.0`.
+//!
+//! The conversion walks the dict recursively, so it is bounded before it starts each level: at most
+//! [`MAX_DEFINITION_DEPTH`] nested dicts and lists, at most [`MAX_DEFINITION_ITEMS`] entries in
+//! each (checked against the length a container claims before it is read, and counted while a
+//! mapping is read), and no container inside itself (`d["self"] = d`). Each raises a
+//! `DefinitionError` with the path where it happened, instead of overflowing the stack.
 
 use std::path::PathBuf;
 
@@ -34,13 +40,73 @@ fn preset(name: &str) -> Result<Option<AircraftDef>> {
     }
 }
 
-/// Turn a Python value into a TOML value; `path` names it in errors.
-fn to_toml(obj: &Bound<'_, PyAny>, path: &str) -> Result<Option<toml::Value>> {
-    let bad = |what: String| Error::Definition {
-        path: path.to_string(),
-        reason: what,
-        file: None,
-    };
+/// Deepest nesting of tables and lists in a definition dict. The schema nests four deep (the
+/// definition, `surfaces`, one surface, its `position`); the limit leaves room for more, and stops
+/// a list nested 200 000 deep before the conversion's recursion overflows the stack.
+pub(crate) const MAX_DEFINITION_DEPTH: usize = 16;
+
+/// Most entries in one table or list of a definition dict: far more than any aircraft needs (its
+/// surfaces expand to at most 256 panels, `MAX_PANELS`), and checked before the entries are read,
+/// so a mapping or array that claims 10¹² of them is refused at once.
+pub(crate) const MAX_DEFINITION_ITEMS: usize = 4096;
+
+/// Where the conversion is: the field path (`surfaces[3].chord`) and the Python objects of the
+/// tables and lists it is inside, outermost first (by address, to find one that contains itself).
+struct Walk<'a> {
+    path: &'a str,
+    parents: &'a [usize],
+}
+
+impl Walk<'_> {
+    fn error(&self, reason: impl Into<String>) -> Error {
+        Error::Definition {
+            path: if self.path.is_empty() {
+                "aircraft".into()
+            } else {
+                self.path.to_string()
+            },
+            reason: reason.into(),
+            file: None,
+        }
+    }
+
+    /// A table or list with more than [`MAX_DEFINITION_ITEMS`] entries; `got` ends the message.
+    fn too_long(&self, got: &str) -> Error {
+        self.error(format!(
+            "too long: a dict or list of a definition has at most {MAX_DEFINITION_ITEMS} entries \
+             (MAX_DEFINITION_ITEMS){got}"
+        ))
+    }
+
+    /// Step into a table or list `obj` that claims `len` entries: an error if it is one of its
+    /// own parents, nests too deep or is too long; else the parents it gives its entries.
+    fn enter(&self, obj: &Bound<'_, PyAny>, len: Option<usize>) -> Result<Vec<usize>> {
+        let id = obj.as_ptr() as usize;
+        if self.parents.contains(&id) {
+            return Err(self.error(
+                "the definition contains itself: this dict or list is also one of its own \
+                 parents, so it has no end",
+            ));
+        }
+        if self.parents.len() >= MAX_DEFINITION_DEPTH {
+            return Err(self.error(format!(
+                "nested too deep: a definition nests at most {MAX_DEFINITION_DEPTH} dicts and \
+                 lists (MAX_DEFINITION_DEPTH)"
+            )));
+        }
+        if let Some(n) = len.filter(|n| *n > MAX_DEFINITION_ITEMS) {
+            return Err(self.too_long(&format!(", got {n}")));
+        }
+        let mut parents = self.parents.to_vec();
+        parents.push(id);
+        Ok(parents)
+    }
+}
+
+/// Turn a Python value into a TOML value.
+fn to_toml(obj: &Bound<'_, PyAny>, at: &Walk<'_>) -> Result<Option<toml::Value>> {
+    let path = at.path;
+    let bad = |what: String| at.error(what);
     if obj.is_none() {
         return Ok(None);
     }
@@ -59,8 +125,9 @@ fn to_toml(obj: &Bound<'_, PyAny>, path: &str) -> Result<Option<toml::Value>> {
     if let Ok(s) = obj.cast::<PyString>() {
         return Ok(Some(toml::Value::String(s.to_string())));
     }
-    if let Some(d) = as_dict(obj)? {
-        let d = &d;
+    if obj.cast::<PyDict>().is_ok() || obj.cast::<PyMapping>().is_ok() {
+        let parents = at.enter(obj, crate::arrays::claimed_len(obj))?;
+        let d = as_dict(obj, at)?;
         let mut t = toml::Table::new();
         for (k, v) in d.iter() {
             let key: String = k.extract().map_err(|_| {
@@ -77,35 +144,41 @@ fn to_toml(obj: &Bound<'_, PyAny>, path: &str) -> Result<Option<toml::Value>> {
             } else {
                 format!("{path}.{key}")
             };
-            if let Some(v) = to_toml(&v, &sub)? {
+            let inner = Walk {
+                path: &sub,
+                parents: &parents,
+            };
+            if let Some(v) = to_toml(&v, &inner)? {
                 t.insert(key, v);
             }
         }
         return Ok(Some(toml::Value::Table(t)));
     }
     if obj.is_instance_of::<PyList>() || obj.is_instance_of::<PyTuple>() {
+        let parents = at.enter(obj, obj.len().ok())?;
         let mut out = Vec::new();
         for (i, item) in obj.try_iter().map_err(|e| bad(e.to_string()))?.enumerate() {
             let item = item.map_err(|e| bad(e.to_string()))?;
             let sub = format!("{path}[{i}]");
-            match to_toml(&item, &sub)? {
+            let inner = Walk {
+                path: &sub,
+                parents: &parents,
+            };
+            match to_toml(&item, &inner)? {
                 Some(v) => out.push(v),
                 None => {
-                    return Err(Error::Definition {
-                        path: sub,
-                        reason: "None is not allowed inside a list".into(),
-                        file: None,
-                    });
+                    return Err(inner.error("None is not allowed inside a list"));
                 }
             }
         }
         return Ok(Some(toml::Value::Array(out)));
     }
-    // numpy arrays and scalars.
+    // numpy arrays and scalars, their size checked before `tolist` builds the list.
     if obj.hasattr("tolist").unwrap_or(false) {
+        at.enter(obj, crate::arrays::claimed_len(obj))?;
         let l = obj.call_method0("tolist").map_err(|e| bad(e.to_string()))?;
         if !l.is(obj) {
-            return to_toml(&l, path);
+            return to_toml(&l, at);
         }
     }
     let type_name = obj
@@ -181,28 +254,28 @@ fn from_name(name: &str) -> Result<AircraftDef> {
     }
 }
 
-/// `obj` as a dict when it is any `collections.abc.Mapping` (a dict itself, or a copy of e.g. a
-/// `types.MappingProxyType`), `None` otherwise.
-fn as_dict<'py>(obj: &Bound<'py, PyAny>) -> Result<Option<Bound<'py, PyDict>>> {
+/// A `collections.abc.Mapping` `obj` as a dict: itself, or a copy of a `types.MappingProxyType`
+/// or any other mapping, read through `items()` at most [`MAX_DEFINITION_ITEMS`] entries far (a
+/// mapping whose `items()` never ends, or is longer than it claims, stops there).
+fn as_dict<'py>(obj: &Bound<'py, PyAny>, at: &Walk<'_>) -> Result<Bound<'py, PyDict>> {
     if let Ok(d) = obj.cast::<PyDict>() {
-        return Ok(Some(d.clone()));
+        return Ok(d.clone());
     }
-    if obj.cast::<PyMapping>().is_err() {
-        return Ok(None);
-    }
+    let unreadable = |e: PyErr| at.error(format!("cannot read the mapping: {e}"));
     let d = PyDict::new(obj.py());
     let items = obj
         .call_method0("items")
         .and_then(|it| it.try_iter())
-        .map_err(|e| Error::argument("aircraft", format!("cannot read the mapping: {e}")))?;
-    for item in items {
-        let (k, v): (Bound<'py, PyAny>, Bound<'py, PyAny>) = item
-            .and_then(|i| i.extract())
-            .map_err(|e| Error::argument("aircraft", format!("cannot read the mapping: {e}")))?;
-        d.set_item(k, v)
-            .map_err(|e| Error::argument("aircraft", format!("cannot read the mapping: {e}")))?;
+        .map_err(unreadable)?;
+    for (i, item) in items.enumerate() {
+        if i == MAX_DEFINITION_ITEMS {
+            return Err(at.too_long(""));
+        }
+        let (k, v): (Bound<'py, PyAny>, Bound<'py, PyAny>) =
+            item.and_then(|i| i.extract()).map_err(unreadable)?;
+        d.set_item(k, v).map_err(unreadable)?;
     }
-    Ok(Some(d))
+    Ok(d)
 }
 
 /// The unvalidated definition an `aircraft` argument describes.
@@ -210,8 +283,12 @@ pub(crate) fn definition(obj: &Bound<'_, PyAny>) -> Result<AircraftDef> {
     if let Ok(s) = obj.cast::<PyString>() {
         return from_name(&s.to_string());
     }
-    if let Some(d) = as_dict(obj)? {
-        return match to_toml(d.as_any(), "")? {
+    if obj.cast::<PyMapping>().is_ok() {
+        let root = Walk {
+            path: "",
+            parents: &[],
+        };
+        return match to_toml(obj, &root)? {
             Some(toml::Value::Table(t)) => from_table(t, None),
             _ => Err(Error::argument("aircraft", "expected a dict")),
         };

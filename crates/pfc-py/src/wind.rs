@@ -51,6 +51,11 @@ fn vec3_of(obj: &Bound<'_, PyAny>) -> std::result::Result<Vec3, String> {
         }
         type_name(o)
     };
+    // The length it claims is checked before anything is read: `range(10**12)` is refused here,
+    // not handed to a conversion that reserves room for 10¹² floats (see `arrays::claimed_len`).
+    if crate::arrays::claimed_len(obj) != Some(3) {
+        return Err(describe(obj));
+    }
     let v: Vec<f64> = match obj.extract::<Vec<f64>>() {
         Ok(v) => v,
         Err(_) => {
