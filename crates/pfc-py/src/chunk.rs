@@ -3,13 +3,24 @@
 //! A `Fleet` splits its N aircraft into contiguous chunks (see `fleet.rs` for how many); each
 //! chunk steps its own rapier world and writes its rows of the controls, observations and signals
 //! arrays. Every aircraft of a chunk has the world id `j` of its row `j` within the chunk.
+//!
+//! The three arrays are the Fleet's own, but Python holds them too, and can change them in place:
+//! `fleet.controls.flags.writeable = False` makes one read-only, `.dtype = np.float16` or `.shape
+//! = ...` reinterprets its memory (the read-only `observations` is a view, whose `.base` is the
+//! Fleet's buffer). [`Buffers`] borrows the ones a call writes, for the whole call, and checks
+//! each is still a writable, C-contiguous float32 array of its shape, so a changed array raises
+//! `ArgumentError` naming it before anything moves, instead of a panic or a write past its end.
 
+use numpy::{
+    PyArray2, PyArrayDescrMethods, PyArrayMethods, PyReadwriteArray2, PyUntypedArrayMethods,
+};
 use pfc_core::controls::ControlInputs;
 use pfc_core::math::{Real, Vec3};
 use pfc_rapier::world::{AircraftId, World};
+use pyo3::prelude::*;
 
 use crate::arrays;
-use crate::error::Result;
+use crate::error::{Error, Result};
 use crate::signals;
 
 /// The observation columns, in order.
@@ -42,6 +53,134 @@ pub(crate) fn grid_offset(i: usize, n: usize) -> Vec3 {
 /// One chunk's share of a step: the chunk, its rows of controls, observations and signals.
 pub(crate) type Work<'a> = (&'a mut Chunk, &'a [f32], &'a mut [f32], &'a mut [f32]);
 
+/// What one parallel pass over the worlds does, in this order: apply the controls (the first pass
+/// of a `step`), take `steps` steps, write the observations and signals (the last pass).
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Pass {
+    pub(crate) apply: bool,
+    pub(crate) steps: u64,
+    pub(crate) write: bool,
+}
+
+/// Check that one of the Fleet's arrays is still what the Fleet made: float32, C-contiguous,
+/// `rows × cols`. `name` is the attribute Python sees it as.
+fn check_layout(name: &str, a: &Bound<'_, PyArray2<f32>>, rows: usize, cols: usize) -> Result<()> {
+    let float32 = a.dtype().is_equiv_to(&numpy::dtype::<f32>(a.py()));
+    if float32 && a.shape() == [rows, cols] && a.is_c_contiguous() {
+        return Ok(());
+    }
+    Err(Error::argument(
+        name,
+        format!(
+            "the Fleet's {name} array was changed in place (now {} {}{}); it must stay a \
+             C-contiguous float32 array of shape ({rows}, {cols})",
+            a.dtype(),
+            arrays::shape_str(a.shape()),
+            if a.is_c_contiguous() {
+                ""
+            } else {
+                ", not contiguous"
+            }
+        ),
+    ))
+}
+
+/// Borrow one of the Fleet's arrays to write it, checked (see the module docs).
+fn writable<'py>(
+    name: &str,
+    a: &Bound<'py, PyArray2<f32>>,
+    rows: usize,
+    cols: usize,
+) -> Result<PyReadwriteArray2<'py, f32>> {
+    check_layout(name, a, rows, cols)?;
+    a.try_readwrite().map_err(|e| {
+        Error::argument(
+            name,
+            format!(
+                "the Fleet cannot write its {name} array ({e}): it, or the array it views, was \
+                 made read-only (flags.writeable = False); make it writeable again"
+            ),
+        )
+    })
+}
+
+/// Copy the Fleet's controls array (`rows × CTRL`, checked) into `out`.
+pub(crate) fn read_controls(
+    a: &Bound<'_, PyArray2<f32>>,
+    rows: usize,
+    out: &mut Vec<f32>,
+) -> Result<()> {
+    check_layout("controls", a, rows, CTRL)?;
+    let c = a.try_readonly().map_err(|e| {
+        Error::argument(
+            "controls",
+            format!("the controls array cannot be read: {e}"),
+        )
+    })?;
+    out.clear();
+    out.extend_from_slice(c.as_slice().map_err(not_contiguous)?);
+    Ok(())
+}
+
+/// The Fleet's arrays a call writes, borrowed for the length of the call: the observations and
+/// the signals always, the controls for the calls that set them (`step`, `trim`, `reset`,
+/// `restore`; `set_state` leaves them alone, so a read-only controls array does not stop it).
+pub(crate) struct Buffers<'py> {
+    controls: Option<PyReadwriteArray2<'py, f32>>,
+    obs: PyReadwriteArray2<'py, f32>,
+    sig: PyReadwriteArray2<'py, f32>,
+}
+
+impl<'py> Buffers<'py> {
+    /// Borrow `controls` (`n × CTRL`, when given), the observations (`n × OBS`) and the signals
+    /// (`n × s_cols`); an error names the first that is not as the Fleet made it.
+    pub(crate) fn new(
+        controls: Option<&Bound<'py, PyArray2<f32>>>,
+        obs: &Bound<'py, PyArray2<f32>>,
+        sig: &Bound<'py, PyArray2<f32>>,
+        n: usize,
+        s_cols: usize,
+    ) -> Result<Self> {
+        Ok(Self {
+            controls: controls
+                .map(|c| writable("controls", c, n, CTRL))
+                .transpose()?,
+            obs: writable("observations", obs, n, OBS)?,
+            sig: writable("signal_array", sig, n, s_cols)?,
+        })
+    }
+
+    /// The controls, row by row (borrowed by [`Buffers::new`] when the call writes them).
+    pub(crate) fn controls(&mut self) -> Result<&mut [f32]> {
+        match &mut self.controls {
+            Some(c) => c.as_slice_mut().map_err(not_contiguous),
+            None => Err(Error::Internal {
+                reason: "the controls array was not borrowed for this call".into(),
+            }),
+        }
+    }
+
+    /// Give the controls back once written, so that other calls can read them meanwhile.
+    pub(crate) fn release_controls(&mut self) {
+        self.controls = None;
+    }
+
+    /// The observations and the signals, row by row.
+    pub(crate) fn outputs(&mut self) -> Result<(&mut [f32], &mut [f32])> {
+        Ok((
+            self.obs.as_slice_mut().map_err(not_contiguous)?,
+            self.sig.as_slice_mut().map_err(not_contiguous)?,
+        ))
+    }
+}
+
+/// `Buffers::new` checked the arrays C-contiguous, so this is a bug.
+fn not_contiguous(e: numpy::AsSliceError) -> Error {
+    Error::Internal {
+        reason: e.to_string(),
+    }
+}
+
 /// One world and the aircraft it holds: fleet indices `first .. first + count`, world ids
 /// `0 .. count`.
 pub(crate) struct Chunk {
@@ -55,29 +194,35 @@ impl Chunk {
         (0..self.count).map(|j| (j, AircraftId(j as u32)))
     }
 
-    /// Apply this chunk's rows of `controls`, step `n` times, write its rows of `obs` and `sig`.
+    /// Do `pass` on this chunk: apply its rows of `controls`, step, write its rows of `obs` and
+    /// `sig`.
     pub(crate) fn run(
         &mut self,
         controls: &[f32],
         obs: &mut [f32],
         sig: &mut [f32],
-        n: u64,
+        pass: Pass,
     ) -> Result<()> {
-        for (j, id) in self.ids() {
-            let c = &controls[j * CTRL..(j + 1) * CTRL];
-            let inputs = ControlInputs {
-                pitch: c[0],
-                roll: c[1],
-                yaw: c[2],
-                throttle: c[3],
-                flaps: c[4],
-            };
-            self.world.set_controls(id, inputs)?;
+        if pass.apply {
+            for (j, id) in self.ids() {
+                let c = &controls[j * CTRL..(j + 1) * CTRL];
+                let inputs = ControlInputs {
+                    pitch: c[0],
+                    roll: c[1],
+                    yaw: c[2],
+                    throttle: c[3],
+                    flaps: c[4],
+                };
+                self.world.set_controls(id, inputs)?;
+            }
         }
-        for _ in 0..n {
+        for _ in 0..pass.steps {
             self.world.step();
         }
-        self.write(obs, sig)
+        if pass.write {
+            self.write(obs, sig)?;
+        }
+        Ok(())
     }
 
     /// Write this chunk's rows of `obs` and `sig`.

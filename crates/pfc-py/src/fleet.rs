@@ -18,12 +18,20 @@
 //! | `signals` | dict of `[N]` | name → a column view of `signal_array` |
 //!
 //! `observations`, `signal_array` and the `signals` views are read-only views of buffers only the
-//! Fleet writes; copy them to keep a step's values.
+//! Fleet writes; copy them to keep a step's values. Each call borrows the arrays it writes first
+//! ([`Buffers`]), so one that Python made read-only or reshaped in place raises `ArgumentError`
+//! naming it before anything changes.
+//!
+//! A long `step(n=...)` runs in passes of [`steps_per_signal_check`] steps over every world and
+//! checks for Ctrl-C between two passes. A KeyboardInterrupt stops every world at the same step
+//! boundary and fills the arrays for it, so `steps`, `time`, `observations` and `signals` agree
+//! with the steps every aircraft actually took. Any call on the Fleet while `step` runs (from
+//! another thread, or a signal handler) raises `BusyError` (see [`crate::busy`]).
 
 use std::sync::Arc;
 use std::sync::atomic::{AtomicU64, Ordering};
 
-use numpy::{PyArray2, PyArrayMethods, PyUntypedArrayMethods};
+use numpy::PyArray2;
 use pfc_core::aircraft::Aircraft;
 use pfc_core::math::{Real, Vec3};
 use pfc_core::wind::ConstantWind;
@@ -33,7 +41,8 @@ use pyo3::types::{PyDict, PySlice, PyTuple};
 use rayon::prelude::*;
 
 use crate::arrays;
-use crate::chunk::{CONTROL_COLUMNS, CTRL, Chunk, OBS, Work, grid_offset};
+use crate::busy;
+use crate::chunk::{self, Buffers, CONTROL_COLUMNS, CTRL, Chunk, OBS, Pass, Work, grid_offset};
 use crate::definition;
 use crate::error::{Error, Result, guard, guard_py};
 use crate::fleet_args;
@@ -51,6 +60,19 @@ pub(crate) const WORLDS_PER_THREAD: usize = 4;
 /// (callgrind, 1024 trainers in flight, one thread) a Fleet is cheapest with worlds of 64
 /// (32: +12 %; 128, 256 and 1024: +2 to +3 %), and smaller worlds also stay in the caches.
 pub(crate) const MAX_AIRCRAFT_PER_WORLD: usize = 64;
+
+/// Aircraft-steps in one pass of a long `step` between two checks for Ctrl-C. A trainer's
+/// aircraft-step in flight takes about 0.87 µs of one core, so a pass of 2¹⁶ runs for about 28 ms
+/// on two cores (64 steps of 1024 aircraft; 0.2 s for a Fleet of one), the longest a
+/// KeyboardInterrupt waits. A pass costs at most 17 µs besides its steps (a whole `step(n=0)` call
+/// of a one-aircraft Fleet: releasing the interpreter, handing the worlds to rayon): 0.06 %.
+pub(crate) const AIRCRAFT_STEPS_PER_SIGNAL_CHECK: u64 = 1 << 16;
+
+/// Steps per pass of a long `step` of `n` aircraft: [`AIRCRAFT_STEPS_PER_SIGNAL_CHECK`] shared
+/// out, at least 1.
+pub(crate) fn steps_per_signal_check(n: usize) -> u64 {
+    (AIRCRAFT_STEPS_PER_SIGNAL_CHECK / n.max(1) as u64).max(1)
+}
 
 static NEXT_UID: AtomicU64 = AtomicU64::new(1 << 32);
 
@@ -125,14 +147,21 @@ impl Fleet {
         Some((&mut c.world, id))
     }
 
+    /// Borrow the observations and signals arrays for one call, and the controls array when
+    /// `controls` (the call writes it), checked.
+    fn buffers<'py>(&self, py: Python<'py>, controls: bool) -> Result<Buffers<'py>> {
+        Buffers::new(
+            controls.then(|| self.controls.bind(py)),
+            self.obs_buf.bind(py),
+            self.sig_buf.bind(py),
+            self.n,
+            self.signal_columns.len(),
+        )
+    }
+
     /// Refill `observations` and `signals` from the worlds (outside `step`).
-    fn refresh(&mut self, py: Python<'_>) -> PyResult<()> {
-        let obs = self.obs_buf.bind(py);
-        let sig = self.sig_buf.bind(py);
-        let mut obs_rw = obs.readwrite();
-        let mut sig_rw = sig.readwrite();
-        let o = obs_rw.as_slice_mut()?;
-        let s = sig_rw.as_slice_mut()?;
+    fn refresh(&mut self, bufs: &mut Buffers<'_>) -> Result<()> {
+        let (o, s) = bufs.outputs()?;
         let s_cols = self.signal_columns.len();
         for c in self.chunks.get_mut().iter() {
             c.write(
@@ -143,91 +172,18 @@ impl Fleet {
         Ok(())
     }
 
-    /// Copy a `controls` argument (not the controls array itself) into `out`, check it, then
-    /// into the controls array. The argument may be a view of the controls array (`controls[:]`,
-    /// `.view()`, `.reshape(...)`): it is read completely before the array is written.
-    fn load_controls(
-        &self,
-        py: Python<'_>,
-        controls: &Bound<'_, PyAny>,
-        out: &mut Vec<f32>,
-    ) -> Result<()> {
-        let expected = format!("float32 array of shape ({}, {CTRL})", self.n);
-        let arr = controls
-            .cast::<PyArray2<f32>>()
-            .map_err(|_| Error::shape("controls", expected.clone(), arrays::describe(controls)))?;
-        if arr.shape() != [self.n, CTRL] {
-            return Err(Error::shape(
-                "controls",
-                expected,
-                format!("float32 {}", arrays::shape_str(arr.shape())),
-            ));
-        }
-        out.clear();
-        {
-            let src = arr
-                .try_readonly()
-                .map_err(|e| Error::argument("controls", format!("cannot be read now: {e}")))?;
-            match src.as_slice() {
-                Ok(values) => out.extend_from_slice(values),
-                Err(_) => out.extend(src.as_array().iter().copied()),
-            }
-        }
-        // Checked before the copy, so a rejected array leaves the controls in force untouched.
-        arrays::check_finite("controls", out, CTRL)?;
-        let mine = self.controls.bind(py);
-        let mut dst = mine.try_readwrite().map_err(|e| {
-            Error::argument(
-                "controls",
-                format!("the controls array cannot be written: {e}"),
-            )
-        })?;
-        dst.as_slice_mut()
-            .map_err(|e| Error::Internal {
-                reason: e.to_string(),
-            })?
-            .copy_from_slice(out);
-        Ok(())
-    }
-
-    /// Copy the controls array into `out` (the steps run without the interpreter, while Python
-    /// threads may write to the array), checked finite unless `checked`.
-    fn copy_controls(&self, py: Python<'_>, out: &mut Vec<f32>, checked: bool) -> Result<()> {
-        let c = self.controls.bind(py).readonly();
-        out.clear();
-        match c.as_slice() {
-            Ok(s) => out.extend_from_slice(s),
-            Err(_) => out.extend(c.as_array().iter().copied()),
-        }
-        if !checked {
-            arrays::check_finite("controls", out, CTRL)?;
-        }
-        Ok(())
-    }
-
-    /// Clamp the (finite) controls a step is about to use to their ranges, in `out` and in the
-    /// controls array: the array then reads back the commands in force.
-    fn clamp_controls(&self, py: Python<'_>, out: &mut [f32]) {
-        if flight::clamp_control_rows(out) {
-            let arr = self.controls.bind(py);
-            let mut rw = arr.readwrite();
-            for (dst, src) in rw.as_array_mut().iter_mut().zip(out.iter()) {
-                *dst = *src;
-            }
-        }
-    }
-
     /// Fleet indices from an `indices` argument (see [`fleet_args::indices`]).
     fn indices(&self, indices: Option<&Bound<'_, PyAny>>) -> Result<Vec<usize>> {
         fleet_args::indices(indices, self.n)
     }
 
+    /// One `pass` over every world, in parallel, each with its rows of the arrays.
     fn run_parallel(
         &mut self,
         controls: &[f32],
         obs: &mut [f32],
         sig: &mut [f32],
-        n: u64,
+        pass: Pass,
     ) -> Result<()> {
         let s_cols = self.signal_columns.len();
         let chunks = self.chunks.get_mut();
@@ -243,11 +199,51 @@ impl Fleet {
         }
         let job = move || {
             work.into_par_iter()
-                .try_for_each(|(chunk, c, o, s)| chunk.run(c, o, s, n))
+                .try_for_each(|(chunk, c, o, s)| chunk.run(c, o, s, pass))
         };
         match &self.pool {
             Some(p) => p.install(job),
             None => job(),
+        }
+    }
+
+    /// `step`: the controls in `ctrl` (read, checked and clamped), then `n` steps in passes of
+    /// [`steps_per_signal_check`] without the interpreter, checking for Ctrl-C between two.
+    fn run_steps(
+        &mut self,
+        py: Python<'_>,
+        bufs: &mut Buffers<'_>,
+        ctrl: &[f32],
+        n: u64,
+    ) -> PyResult<()> {
+        let (o, s) = bufs.outputs()?;
+        let per_pass = steps_per_signal_check(self.n);
+        let mut left = n;
+        let mut apply = true;
+        loop {
+            let steps = left.min(per_pass);
+            left -= steps;
+            let write = left == 0;
+            let pass = Pass {
+                apply,
+                steps,
+                write,
+            };
+            py.detach(|| guard(|| self.run_parallel(ctrl, o, s, pass)))?;
+            if write {
+                return Ok(());
+            }
+            apply = false;
+            if let Err(interrupt) = py.check_signals() {
+                // Every world stopped at the same step: fill the arrays for it, then raise.
+                let pass = Pass {
+                    apply,
+                    steps: 0,
+                    write: true,
+                };
+                py.detach(|| guard(|| self.run_parallel(ctrl, o, s, pass)))?;
+                return Err(interrupt);
+            }
         }
     }
 }
@@ -326,7 +322,8 @@ impl Fleet {
         };
         let chunks = guard_py(|| Ok(fleet.build()))?;
         fleet.chunks = Locked::new(chunks);
-        fleet.refresh(py)?;
+        let mut bufs = fleet.buffers(py, false)?;
+        fleet.refresh(&mut bufs)?;
         Ok(fleet)
     }
 
@@ -334,71 +331,63 @@ impl Fleet {
     /// flaps, clamped in place to their ranges), or with the controls in force when omitted.
     /// Fills `observations` and `signals`.
     #[pyo3(signature = (controls=None, n=1))]
-    fn step(
-        &mut self,
-        py: Python<'_>,
-        controls: Option<&Bound<'_, PyAny>>,
-        n: i64,
-    ) -> PyResult<()> {
+    fn step(slf: &Bound<'_, Self>, controls: Option<&Bound<'_, PyAny>>, n: i64) -> PyResult<()> {
         if n < 0 {
             return Err(Error::argument("n", format!("must be >= 0, got {n}")).into());
         }
-        let mut ctrl = std::mem::take(&mut self.ctrl_buf);
-        let loaded = match controls {
-            Some(c) if !c.is(self.controls.bind(py)) => self.load_controls(py, c, &mut ctrl),
-            _ => self.copy_controls(py, &mut ctrl, false),
-        };
-        if let Err(e) = loaded {
-            self.ctrl_buf = ctrl;
-            return Err(e.into());
-        }
-        self.clamp_controls(py, &mut ctrl);
-        let obs = self.obs_buf.clone_ref(py);
-        let sig = self.sig_buf.clone_ref(py);
-        let obs = obs.bind(py);
-        let sig = sig.bind(py);
-        let mut obs_rw = obs.readwrite();
-        let mut sig_rw = sig.readwrite();
-        let o = obs_rw.as_slice_mut()?;
-        let s = sig_rw.as_slice_mut()?;
-        let done = py.detach(|| guard(|| self.run_parallel(&ctrl, o, s, n as u64)));
-        self.ctrl_buf = ctrl;
-        Ok(done?)
+        let py = slf.py();
+        let mut this = busy::write(slf)?;
+        let this = &mut *this;
+        let mut ctrl = std::mem::take(&mut this.ctrl_buf);
+        // The controls (an argument, or the array in force) are read into `ctrl` and checked
+        // before the Fleet's arrays are borrowed and anything changes.
+        let done = (|| -> PyResult<()> {
+            let own = controls.is_none_or(|c| c.is(this.controls.bind(py)));
+            if !own && let Some(c) = controls {
+                fleet_args::controls(c, this.n, &mut ctrl)?;
+            }
+            let mut bufs = this.buffers(py, true)?;
+            let dst = bufs.controls()?;
+            if own {
+                ctrl.clear();
+                ctrl.extend_from_slice(dst);
+                arrays::check_finite("controls", &ctrl, CTRL)?;
+            }
+            // Clamped to their ranges in the array too: it reads back the commands in force.
+            flight::clamp_control_rows(&mut ctrl);
+            dst.copy_from_slice(&ctrl);
+            bufs.release_controls(); // the steps fly the copy in `ctrl`
+            this.run_steps(py, &mut bufs, &ctrl, n as u64)
+        })();
+        this.ctrl_buf = ctrl;
+        done
     }
 
     /// Put every aircraft in trimmed level flight at `airspeed` (m/s) and `altitude` (m) over its
     /// position, keeping its heading; sets `controls` to the trim. Returns the trim.
     #[pyo3(signature = (airspeed=50.0, altitude=1000.0))]
     fn trim<'py>(
-        &mut self,
-        py: Python<'py>,
+        slf: &Bound<'py, Self>,
         airspeed: f64,
         altitude: f64,
     ) -> PyResult<Bound<'py, PyDict>> {
+        let py = slf.py();
+        let mut this = busy::write(slf)?;
+        let mut bufs = this.buffers(py, true)?;
         let t = guard(|| {
-            let t = flight::solve_trim(&self.aircraft, airspeed, altitude)?;
-            for c in self.chunks.get_mut().iter_mut() {
+            let t = flight::solve_trim(&this.aircraft, airspeed, altitude)?;
+            for c in this.chunks.get_mut().iter_mut() {
                 for j in 0..c.count {
                     c.world.retrim(AircraftId(j as u32), &t)?;
                 }
             }
             Ok(t)
         })?;
-        {
-            let ctrl = self.controls.bind(py);
-            let mut rw = ctrl.readwrite();
-            let mut a = rw.as_array_mut();
-            for mut row in a.rows_mut() {
-                row.assign(&numpy::ndarray::arr1(&[
-                    t.pitch_input,
-                    0.0,
-                    0.0,
-                    t.throttle,
-                    0.0,
-                ]));
-            }
+        let row = [t.pitch_input, 0.0, 0.0, t.throttle, 0.0];
+        for dst in bufs.controls()?.chunks_exact_mut(CTRL) {
+            dst.copy_from_slice(&row);
         }
-        self.refresh(py)?;
+        this.refresh(&mut bufs)?;
         flight::trim_dict(py, &t)
     }
 
@@ -407,44 +396,42 @@ impl Fleet {
     /// controls zeroed; `seed` changes the gust seeds (aircraft i gets the phase of seed + i).
     #[pyo3(signature = (indices=None, *, seed=None))]
     fn reset(
-        &mut self,
-        py: Python<'_>,
+        slf: &Bound<'_, Self>,
         indices: Option<&Bound<'_, PyAny>>,
         seed: Option<i128>,
     ) -> PyResult<()> {
+        let mut this = busy::write(slf)?;
+        let this = &mut *this;
         // Everything is checked before anything changes: a rejected call leaves the Fleet as it was.
         let new_seed = seed.map(flight::seed_arg).transpose()?;
-        let which = self.indices(indices)?;
+        let which = this.indices(indices)?;
+        let mut bufs = this.buffers(slf.py(), true)?;
         if let Some(s) = new_seed {
-            self.seed = s;
+            this.seed = s;
         }
         guard(|| {
             if indices.is_none() {
-                let chunks = self.build();
-                *self.chunks.get_mut() = chunks;
+                let chunks = this.build();
+                *this.chunks.get_mut() = chunks;
                 return Ok(());
             }
             for &i in &which {
-                let spawn = self.spawn(i);
+                let spawn = this.spawn(i);
                 let (world, id) =
-                    Self::locate(self.chunks.get_mut(), i).ok_or(Error::AircraftIndex {
+                    Self::locate(this.chunks.get_mut(), i).ok_or(Error::AircraftIndex {
                         argument: "indices",
                         index: i as i64,
-                        count: Some(self.n),
+                        count: Some(this.n),
                     })?;
                 world.respawn(id, &spawn)?;
             }
             Ok(())
         })?;
-        {
-            let ctrl = self.controls.bind(py);
-            let mut rw = ctrl.readwrite();
-            let mut a = rw.as_array_mut();
-            for &i in &which {
-                a.row_mut(i).fill(0.0);
-            }
+        let ctrl = bufs.controls()?;
+        for &i in &which {
+            ctrl[i * CTRL..(i + 1) * CTRL].fill(0.0);
         }
-        self.refresh(py)
+        Ok(this.refresh(&mut bufs)?)
     }
 
     /// Teleport aircraft: `position`, `velocity`, `angular_velocity` are [K, 3] and `attitude`
@@ -452,15 +439,16 @@ impl Fleet {
     /// length N; all N when omitted). Every row is checked before any aircraft moves.
     #[pyo3(signature = (*, position=None, velocity=None, attitude=None, angular_velocity=None, indices=None))]
     fn set_state(
-        &mut self,
-        py: Python<'_>,
+        slf: &Bound<'_, Self>,
         position: Option<&Bound<'_, PyAny>>,
         velocity: Option<&Bound<'_, PyAny>>,
         attitude: Option<&Bound<'_, PyAny>>,
         angular_velocity: Option<&Bound<'_, PyAny>>,
         indices: Option<&Bound<'_, PyAny>>,
     ) -> PyResult<()> {
-        let which = self.indices(indices)?;
+        let mut this = busy::write(slf)?;
+        let this = &mut *this;
+        let which = this.indices(indices)?;
         let k = which.len();
         let p = position
             .map(|a| arrays::rows("position", a, k, 3))
@@ -495,26 +483,28 @@ impl Fleet {
                 angular_velocity: v3(&w, r),
             });
         }
+        let mut bufs = this.buffers(slf.py(), false)?;
         guard(|| {
             for (args, &i) in rows.iter().zip(&which) {
                 let (world, id) =
-                    Self::locate(self.chunks.get_mut(), i).ok_or(Error::AircraftIndex {
+                    Self::locate(this.chunks.get_mut(), i).ok_or(Error::AircraftIndex {
                         argument: "indices",
                         index: i as i64,
-                        count: Some(self.n),
+                        count: Some(this.n),
                     })?;
                 args.apply(world, id)?;
             }
             Ok(())
         })?;
-        self.refresh(py)
+        Ok(this.refresh(&mut bufs)?)
     }
 
     /// The exact state of every aircraft and the controls, for `restore`. The controls in force
     /// must be finite (`restore` puts them back and the next step would refuse them).
-    fn snapshot(&self, py: Python<'_>) -> PyResult<Snapshot> {
+    fn snapshot(slf: &Bound<'_, Self>) -> PyResult<Snapshot> {
+        let this = busy::read(slf)?;
         let mut controls = Vec::new();
-        self.copy_controls(py, &mut controls, true)?;
+        chunk::read_controls(this.controls.bind(slf.py()), this.n, &mut controls)?;
         if let Some(k) = controls.iter().position(|v| !v.is_finite()) {
             let (i, c) = (k / CTRL, k % CTRL);
             return Err(Error::Snapshot {
@@ -528,22 +518,25 @@ impl Fleet {
             .into());
         }
         Ok(guard(|| {
-            let worlds = self
+            let worlds = this
                 .chunks
                 .get()
                 .iter()
                 .map(|c| c.world.snapshot())
                 .collect();
-            Ok(Snapshot::many(worlds, self.uid, self.n, controls))
+            Ok(Snapshot::many(worlds, this.uid, this.n, controls))
         })?)
     }
 
     /// Return to a snapshot of this Fleet; the run continues bit-identically.
-    fn restore(&mut self, py: Python<'_>, snapshot: PyRef<'_, Snapshot>) -> PyResult<()> {
+    fn restore(slf: &Bound<'_, Self>, snapshot: PyRef<'_, Snapshot>) -> PyResult<()> {
+        let mut this = busy::write(slf)?;
+        let this = &mut *this;
+        let mut bufs = this.buffers(slf.py(), true)?;
         guard(|| {
-            snapshot.check("Fleet", self.uid, self.n)?;
-            let chunks = self.chunks.get_mut();
-            if snapshot.worlds().len() != chunks.len() || snapshot.extra().len() != self.n * CTRL {
+            snapshot.check("Fleet", this.uid, this.n)?;
+            let chunks = this.chunks.get_mut();
+            if snapshot.worlds().len() != chunks.len() || snapshot.extra().len() != this.n * CTRL {
                 return Err(Error::Snapshot {
                     reason: "the snapshot's worlds or controls do not match this Fleet's".into(),
                 });
@@ -553,129 +546,134 @@ impl Fleet {
             }
             Ok(())
         })?;
-        {
-            let ctrl = self.controls.bind(py);
-            let mut rw = ctrl.readwrite();
-            rw.as_slice_mut()?.copy_from_slice(snapshot.extra());
-        }
-        self.refresh(py)
+        bufs.controls()?.copy_from_slice(snapshot.extra());
+        Ok(this.refresh(&mut bufs)?)
     }
 
     /// The commands in force, float32 [N, 5] (pitch, roll, yaw, throttle, flaps); writable.
     #[getter]
-    fn controls<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f32>> {
-        self.controls.bind(py).clone()
+    fn controls<'py>(slf: &Bound<'py, Self>) -> PyResult<Bound<'py, PyArray2<f32>>> {
+        Ok(busy::read(slf)?.controls.bind(slf.py()).clone())
     }
 
     /// float32 [N, 13], `OBSERVATION_COLUMNS`; read-only, filled by every step.
     #[getter]
-    fn observations<'py>(&self, py: Python<'py>) -> Bound<'py, PyAny> {
-        self.observations.bind(py).clone()
+    fn observations<'py>(slf: &Bound<'py, Self>) -> PyResult<Bound<'py, PyAny>> {
+        Ok(busy::read(slf)?.observations.bind(slf.py()).clone())
     }
 
     /// Every signal, float32 [N, S] in the order of `signal_columns`; read-only.
     #[getter]
-    fn signal_array<'py>(&self, py: Python<'py>) -> Bound<'py, PyAny> {
-        self.signal_array.bind(py).clone()
+    fn signal_array<'py>(slf: &Bound<'py, Self>) -> PyResult<Bound<'py, PyAny>> {
+        Ok(busy::read(slf)?.signal_array.bind(slf.py()).clone())
     }
 
     /// Signal name → float32 `[N]` view (a column of `signal_array`).
     #[getter]
-    fn signals<'py>(&self, py: Python<'py>) -> Bound<'py, PyDict> {
-        self.signals.bind(py).clone()
+    fn signals<'py>(slf: &Bound<'py, Self>) -> PyResult<Bound<'py, PyDict>> {
+        Ok(busy::read(slf)?.signals.bind(slf.py()).clone())
     }
 
     /// The signal names, in column order.
     #[getter]
-    fn signal_columns<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyTuple>> {
-        PyTuple::new(py, &self.signal_columns)
+    fn signal_columns<'py>(slf: &Bound<'py, Self>) -> PyResult<Bound<'py, PyTuple>> {
+        PyTuple::new(slf.py(), &busy::read(slf)?.signal_columns)
     }
 
     /// Signal name → unit.
     #[getter]
-    fn signal_units<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
-        signals::units_dict(py, self.aircraft.engine_count())
+    fn signal_units<'py>(slf: &Bound<'py, Self>) -> PyResult<Bound<'py, PyDict>> {
+        let engines = busy::read(slf)?.aircraft.engine_count();
+        signals::units_dict(slf.py(), engines)
     }
 
     /// Where each aircraft starts, float32 [N, 3], m (a grid on the ground, 50 m apart).
     #[getter]
-    fn spawn_positions<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f32>>> {
-        let rows: Vec<Vec<f32>> = (0..self.n)
+    fn spawn_positions<'py>(slf: &Bound<'py, Self>) -> PyResult<Bound<'py, PyArray2<f32>>> {
+        let this = busy::read(slf)?;
+        let rows: Vec<Vec<f32>> = (0..this.n)
             .map(|i| {
-                let p = self.spawn(i).pose.position;
+                let p = this.spawn(i).pose.position;
                 vec![p.x, p.y, p.z]
             })
             .collect();
-        Ok(PyArray2::from_vec2(py, &rows).map_err(|e| Error::Internal {
-            reason: e.to_string(),
-        })?)
+        Ok(
+            PyArray2::from_vec2(slf.py(), &rows).map_err(|e| Error::Internal {
+                reason: e.to_string(),
+            })?,
+        )
     }
 
     /// Number of aircraft.
     #[getter]
-    fn n(&self) -> usize {
-        self.n
+    fn n(slf: &Bound<'_, Self>) -> PyResult<usize> {
+        Ok(busy::read(slf)?.n)
     }
 
     /// Number of aircraft (the same as `n`; the name `Sim` uses).
     #[getter]
-    fn aircraft_count(&self) -> usize {
-        self.n
+    fn aircraft_count(slf: &Bound<'_, Self>) -> PyResult<usize> {
+        Ok(busy::read(slf)?.n)
     }
 
-    fn __len__(&self) -> usize {
-        self.n
+    fn __len__(slf: &Bound<'_, Self>) -> PyResult<usize> {
+        Ok(busy::read(slf)?.n)
     }
 
     /// The fixed step, s.
     #[getter]
-    fn dt(&self) -> f64 {
-        self.dt as f64
+    fn dt(slf: &Bound<'_, Self>) -> PyResult<f64> {
+        Ok(busy::read(slf)?.dt as f64)
     }
 
     /// The seed: aircraft i has the gust phase of `Sim(seed=seed + i)`.
     #[getter]
-    fn seed(&self) -> u64 {
-        self.seed
+    fn seed(slf: &Bound<'_, Self>) -> PyResult<u64> {
+        Ok(busy::read(slf)?.seed)
     }
 
     /// Continuous collision detection on the aircraft (see `Fleet(ccd=)`).
     #[getter]
-    fn ccd(&self) -> bool {
-        self.ccd
+    fn ccd(slf: &Bound<'_, Self>) -> PyResult<bool> {
+        Ok(busy::read(slf)?.ccd)
     }
 
     /// Threads the Fleet steps on (its aircraft are split over worlds of at most 64).
     #[getter]
-    fn threads(&self) -> usize {
-        self.threads
+    fn threads(slf: &Bound<'_, Self>) -> PyResult<usize> {
+        Ok(busy::read(slf)?.threads)
     }
 
     /// Simulation time, s.
     #[getter]
-    fn time(&self) -> f64 {
-        self.chunks.get().first().map_or(0.0, |c| c.world.time())
+    fn time(slf: &Bound<'_, Self>) -> PyResult<f64> {
+        let this = busy::read(slf)?;
+        let t = this.chunks.get().first().map_or(0.0, |c| c.world.time());
+        Ok(t)
     }
 
     /// Fixed steps taken since the start (or the last full reset).
     #[getter]
-    fn steps(&self) -> u64 {
-        self.chunks.get().first().map_or(0, |c| c.world.steps())
+    fn steps(slf: &Bound<'_, Self>) -> PyResult<u64> {
+        let this = busy::read(slf)?;
+        let steps = this.chunks.get().first().map_or(0, |c| c.world.steps());
+        Ok(steps)
     }
 
     /// The validated definition of the aircraft as a dict.
-    fn definition<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        definition::to_dict(py, self.aircraft.def())
+    fn definition<'py>(slf: &Bound<'py, Self>) -> PyResult<Bound<'py, PyAny>> {
+        definition::to_dict(slf.py(), busy::read(slf)?.aircraft.def())
     }
 
-    fn __repr__(&self) -> String {
-        format!(
+    fn __repr__(slf: &Bound<'_, Self>) -> PyResult<String> {
+        let this = busy::read(slf)?;
+        Ok(format!(
             "Fleet(aircraft={:?}, n={}, seed={}, dt={}, threads={})",
-            self.aircraft.def().name,
-            self.n,
-            self.seed,
-            self.dt,
-            self.threads
-        )
+            this.aircraft.def().name,
+            this.n,
+            this.seed,
+            this.dt,
+            this.threads
+        ))
     }
 }

@@ -1,12 +1,16 @@
-//! The checked arguments of `pfc.Fleet`: its size, its threads and the `indices=` of its methods.
+//! The checked arguments of `pfc.Fleet`: its size, its threads, the `controls` of `step` and the
+//! `indices=` of its methods.
 //!
 //! Every limit is checked before anything is allocated or changed, so a refused call raises an
 //! `ArgumentError` naming the argument and leaves the Fleet (or the interpreter) as it was,
 //! instead of a Rust panic (an allocation that cannot succeed) or a hang (a pool of 100 000
 //! threads).
 
+use numpy::{PyArray2, PyArrayMethods, PyUntypedArrayMethods};
 use pyo3::prelude::*;
 
+use crate::arrays;
+use crate::chunk::CTRL;
 use crate::error::{Error, Result};
 
 /// Most aircraft in one Fleet. Each aircraft holds a rapier body and its colliders, its share of
@@ -31,6 +35,33 @@ pub(crate) fn n_arg(n: i64) -> Result<usize> {
         ));
     }
     Ok(n as usize)
+}
+
+/// A `controls` argument of `Fleet.step`: a float32 array of shape (n, 5), any layout, writable
+/// or not, every value finite; copied into `out`. It may be a view of the Fleet's own controls
+/// array (`controls[:]`, `.view()`, `.reshape(...)`): it is read completely here, before the
+/// Fleet writes that array.
+pub(crate) fn controls(obj: &Bound<'_, PyAny>, n: usize, out: &mut Vec<f32>) -> Result<()> {
+    let expected = format!("float32 array of shape ({n}, {CTRL})");
+    let arr = obj
+        .cast::<PyArray2<f32>>()
+        .map_err(|_| Error::shape("controls", expected.clone(), arrays::describe(obj)))?;
+    if arr.shape() != [n, CTRL] {
+        return Err(Error::shape(
+            "controls",
+            expected,
+            format!("float32 {}", arrays::shape_str(arr.shape())),
+        ));
+    }
+    let src = arr
+        .try_readonly()
+        .map_err(|e| Error::argument("controls", format!("cannot be read now: {e}")))?;
+    out.clear();
+    match src.as_slice() {
+        Ok(values) => out.extend_from_slice(values),
+        Err(_) => out.extend(src.as_array().iter().copied()),
+    }
+    arrays::check_finite("controls", out, CTRL)
 }
 
 /// A checked `threads` argument and the pool it asks for (`None`: rayon's global pool).
@@ -65,6 +96,9 @@ pub(crate) fn indices(indices: Option<&Bound<'_, PyAny>>, n: usize) -> Result<Ve
             "expected a sequence of integers or a boolean mask",
         )
     };
+    // Checked before numpy reads it: a sequence that claims more entries than any Fleet has
+    // aircraft (`range(10**12)`) is refused instead of converted.
+    crate::arrays::check_len("indices", obj, MAX_FLEET, "indices (MAX_FLEET)")?;
     let np = obj.py().import("numpy").map_err(bad)?;
     let arr = np
         .call_method1("asarray", (obj,))

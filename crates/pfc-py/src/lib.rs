@@ -12,6 +12,7 @@
 //! | file | Python names |
 //! |---|---|
 //! | `error.rs` | raises the classes of `python/pfc/errors.py`, mapped from the Rust errors in one `match` |
+//! | `busy.rs` | one call at a time: a `Sim` or `Fleet` called during its own call raises `BusyError` |
 //! | `definition.rs` | the `aircraft` argument (preset, TOML path, dict); `aircraft_definition`, `presets`, `PRESETS` |
 //! | `wind.rs` | the `wind` argument (vector, callable, object); `wind_from` |
 //! | `signals.rs` | signal names and units; `SIGNAL_UNITS` |
@@ -33,6 +34,7 @@
 
 mod aero;
 mod arrays;
+mod busy;
 mod chunk;
 mod definition;
 mod error;

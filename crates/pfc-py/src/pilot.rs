@@ -7,6 +7,7 @@ use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
 use crate::arrays;
+use crate::busy;
 use crate::error::{Result, guard};
 use crate::flight;
 use crate::sim::Sim;
@@ -99,13 +100,16 @@ impl Pilot {
     }
 
     /// Read the aircraft's signals, compute this tick's controls and set them; returns them.
+    /// A `sim` in the middle of one of its own calls raises `BusyError` (see [`crate::busy`]);
+    /// the pilot itself calls no Python, so nothing can re-enter it.
     #[pyo3(signature = (sim, aircraft=0))]
     fn fly<'py>(
         &mut self,
         py: Python<'py>,
-        mut sim: PyRefMut<'py, Sim>,
+        sim: &Bound<'py, Sim>,
         aircraft: i64,
     ) -> PyResult<Bound<'py, PyDict>> {
+        let mut sim = busy::write(sim)?;
         let c = guard(|| {
             let dt = sim.dt_real();
             let id = sim.id(aircraft)?;

@@ -7,18 +7,26 @@
 //! `step(n)` releases the interpreter (other Python threads run meanwhile) for
 //! `n >= DETACH_MIN_STEPS` (8), unless the wind is a Python callable, which needs it. Fewer steps
 //! take a few microseconds, about what releasing and retaking the interpreter costs.
+//!
+//! A long `step(n)` or `run(seconds)` runs in chunks of [`STEPS_PER_SIGNAL_CHECK`] steps and
+//! checks for Ctrl-C between two chunks, so a KeyboardInterrupt stops it within one chunk, at a
+//! step boundary: `time`, `steps` and the state are those of the steps actually taken. While a
+//! call runs, any other call on the same Sim (from its wind callback, or from another thread while
+//! the interpreter is released) raises `BusyError` (see [`crate::busy`]).
 
 use std::sync::Arc;
 use std::sync::atomic::{AtomicU64, Ordering};
 
 use numpy::{PyArray2, PyArray3};
 use pfc_core::aircraft::Aircraft;
+use pfc_core::engine::MAX_ENGINES;
 use pfc_rapier::debug::DebugLine;
 use pfc_rapier::world::{AircraftId, World};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
 
 use crate::arrays;
+use crate::busy;
 use crate::definition;
 use crate::error::{Error, Result, guard, guard_py};
 use crate::flight::{self, ControlArgs, Entry, Locked, StateArgs};
@@ -28,6 +36,12 @@ use crate::wind::{self, ErrorSlot, WindArg};
 
 /// From this many steps per call on, `step` releases the interpreter while it works.
 pub(crate) const DETACH_MIN_STEPS: u64 = 8;
+
+/// Steps between two checks for Ctrl-C in a long `step` or `run`. A trainer's step takes about
+/// 2.4 µs, so a chunk runs for about 2.5 ms, the longest a KeyboardInterrupt waits; the check and
+/// the release and retaking of the interpreter around each chunk cost under 0.5 µs (too little to
+/// separate from the noise of `step(7)` against `step(8)`): under 0.02 % of the chunk.
+pub(crate) const STEPS_PER_SIGNAL_CHECK: u64 = 1024;
 
 /// Gives every Sim an identity, so a snapshot is only restored where it belongs.
 static NEXT_UID: AtomicU64 = AtomicU64::new(1);
@@ -69,8 +83,24 @@ impl Sim {
         }
     }
 
-    /// Run `n` steps, with the interpreter released when the wind allows it.
+    /// Run `n` steps in chunks of [`STEPS_PER_SIGNAL_CHECK`], checking for Ctrl-C (and any other
+    /// signal handler) between two chunks: a KeyboardInterrupt stops the call at a step boundary,
+    /// with every step either taken or not.
     fn run_steps(&mut self, py: Python<'_>, n: u64) -> PyResult<()> {
+        let mut left = n;
+        while left > 0 {
+            let k = left.min(STEPS_PER_SIGNAL_CHECK);
+            self.run_chunk(py, k)?;
+            left -= k;
+            if left > 0 {
+                py.check_signals()?;
+            }
+        }
+        Ok(())
+    }
+
+    /// Run `n` steps, with the interpreter released when the wind allows it.
+    fn run_chunk(&mut self, py: Python<'_>, n: u64) -> PyResult<()> {
         if self.wind.is_python() {
             for _ in 0..n {
                 guard(|| {
@@ -236,14 +266,15 @@ impl Sim {
     #[pyo3(signature = (aircraft=None, *, position=None, velocity=None, attitude=None, angular_velocity=None),
            text_signature = "($self, aircraft='trainer', *, position=None, velocity=None, attitude=None, angular_velocity=None)")]
     fn add_aircraft(
-        &mut self,
+        slf: &Bound<'_, Self>,
         aircraft: Option<&Bound<'_, PyAny>>,
         position: Option<&Bound<'_, PyAny>>,
         velocity: Option<&Bound<'_, PyAny>>,
         attitude: Option<&Bound<'_, PyAny>>,
         angular_velocity: Option<&Bound<'_, PyAny>>,
     ) -> PyResult<usize> {
-        Ok(guard(|| {
+        // The arguments are read (which may run Python code) before the Sim is borrowed.
+        let (a, spawn) = guard(|| {
             let a = match aircraft {
                 Some(obj) => Self::make_entry(obj)?,
                 None => Arc::new(pfc_rapier::presets::trainer()),
@@ -261,53 +292,57 @@ impl Sim {
             if let Some(w) = angular_velocity {
                 spawn.angular_velocity = arrays::vec3("angular_velocity", w)?;
             }
-            let id = self.world.get_mut().spawn(a.clone(), &spawn);
-            self.entries.push(Entry { aircraft: a, spawn });
+            Ok((a, spawn))
+        })?;
+        let mut this = busy::write(slf)?;
+        Ok(guard(|| {
+            let id = this.world.get_mut().spawn(a.clone(), &spawn);
+            this.entries.push(Entry { aircraft: a, spawn });
             Ok(id.0 as usize)
         })?)
     }
 
     /// How many aircraft this simulation flies.
     #[getter]
-    fn aircraft_count(&self) -> usize {
-        self.entries.len()
+    fn aircraft_count(slf: &Bound<'_, Self>) -> PyResult<usize> {
+        Ok(busy::read(slf)?.entries.len())
     }
 
     /// The fixed step, s.
     #[getter]
-    fn dt(&self) -> f64 {
-        self.dt as f64
+    fn dt(slf: &Bound<'_, Self>) -> PyResult<f64> {
+        Ok(busy::read(slf)?.dt as f64)
     }
 
     /// The seed of the gust phases.
     #[getter]
-    fn seed(&self) -> u64 {
-        self.seed
+    fn seed(slf: &Bound<'_, Self>) -> PyResult<u64> {
+        Ok(busy::read(slf)?.seed)
     }
 
     /// Simulation time, s.
     #[getter]
-    fn time(&self) -> f64 {
-        self.world.get().time()
+    fn time(slf: &Bound<'_, Self>) -> PyResult<f64> {
+        Ok(busy::read(slf)?.world.get().time())
     }
 
     /// Continuous collision detection on the aircraft (see `Sim(ccd=)`).
     #[getter]
-    fn ccd(&self) -> bool {
-        self.ccd
+    fn ccd(slf: &Bound<'_, Self>) -> PyResult<bool> {
+        Ok(busy::read(slf)?.ccd)
     }
 
     /// Fixed steps taken since the start (or the last reset).
     #[getter]
-    fn steps(&self) -> u64 {
-        self.world.get().steps()
+    fn steps(slf: &Bound<'_, Self>) -> PyResult<u64> {
+        Ok(busy::read(slf)?.world.get().steps())
     }
 
     /// Set the controls of one aircraft, clamped to their ranges (pitch, roll, yaw to [-1, 1],
     /// throttle and flaps to [0, 1]); omitted ones keep their value.
     #[pyo3(signature = (*, pitch=None, roll=None, yaw=None, throttle=None, flaps=None, aircraft=0))]
     fn set_controls(
-        &mut self,
+        slf: &Bound<'_, Self>,
         pitch: Option<f64>,
         roll: Option<f64>,
         yaw: Option<f64>,
@@ -315,8 +350,9 @@ impl Sim {
         flaps: Option<f64>,
         aircraft: i64,
     ) -> PyResult<()> {
+        let mut this = busy::write(slf)?;
         Ok(guard(|| {
-            let id = self.id(aircraft)?;
+            let id = this.id(aircraft)?;
             let args = ControlArgs {
                 pitch,
                 roll,
@@ -324,7 +360,7 @@ impl Sim {
                 throttle,
                 flaps,
             };
-            let world = self.world.get_mut();
+            let world = this.world.get_mut();
             let c = args.over(world.inputs(id)?.controls)?;
             // Stored clamped: `controls` reads back what the core flies (the core clamps again,
             // which changes nothing, so the numbers are the same as storing them raw).
@@ -335,34 +371,39 @@ impl Sim {
 
     /// The commanded controls of one aircraft.
     #[pyo3(signature = (aircraft=0))]
-    fn get_controls<'py>(&self, py: Python<'py>, aircraft: i64) -> PyResult<Bound<'py, PyDict>> {
-        let id = self.id(aircraft)?;
-        let inputs = self.world.get().inputs(id).map_err(Error::from)?;
-        flight::controls_dict(py, &inputs.controls)
+    fn get_controls<'py>(slf: &Bound<'py, Self>, aircraft: i64) -> PyResult<Bound<'py, PyDict>> {
+        let this = busy::read(slf)?;
+        let id = this.id(aircraft)?;
+        let inputs = this.world.get().inputs(id).map_err(Error::from)?;
+        flight::controls_dict(slf.py(), &inputs.controls)
     }
 
     /// The commanded controls of aircraft 0.
     #[getter(controls)]
-    fn controls_of_first<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
-        self.get_controls(py, 0)
+    fn controls_of_first<'py>(slf: &Bound<'py, Self>) -> PyResult<Bound<'py, PyDict>> {
+        Self::get_controls(slf, 0)
     }
 
     /// Set hull health (0..1, scales thrust), destroyed (no thrust, RPM 0) and the failed engines
     /// (numbers 1..n, as in `EngineRPM_n`); omitted ones keep their value.
     #[pyo3(signature = (*, hull=None, destroyed=None, failed_engines=None, aircraft=0))]
     fn set_health(
-        &mut self,
+        slf: &Bound<'_, Self>,
         hull: Option<f64>,
         destroyed: Option<bool>,
-        failed_engines: Option<Vec<i64>>,
+        failed_engines: Option<&Bound<'_, PyAny>>,
         aircraft: i64,
     ) -> PyResult<()> {
+        let failed = failed_engines
+            .map(|e| arrays::ints("failed_engines", e, MAX_ENGINES))
+            .transpose()?;
+        let mut this = busy::write(slf)?;
+        let this = &mut *this;
         Ok(guard(|| {
-            let id = self.id(aircraft)?;
-            let engines = self.entries[id.0 as usize].aircraft.engine_count();
-            let world = self.world.get_mut();
-            let inputs =
-                flight::health_over(world.inputs(id)?, engines, hull, destroyed, failed_engines)?;
+            let id = this.id(aircraft)?;
+            let engines = this.entries[id.0 as usize].aircraft.engine_count();
+            let world = this.world.get_mut();
+            let inputs = flight::health_over(world.inputs(id)?, engines, hull, destroyed, failed)?;
             world.set_inputs(id, inputs)?;
             Ok(())
         })?)
@@ -370,196 +411,221 @@ impl Sim {
 
     /// Hull health, destroyed and failed engines of one aircraft.
     #[pyo3(signature = (aircraft=0))]
-    fn get_health<'py>(&self, py: Python<'py>, aircraft: i64) -> PyResult<Bound<'py, PyDict>> {
-        let id = self.id(aircraft)?;
-        let inputs = self.world.get().inputs(id).map_err(Error::from)?;
+    fn get_health<'py>(slf: &Bound<'py, Self>, aircraft: i64) -> PyResult<Bound<'py, PyDict>> {
+        let this = busy::read(slf)?;
+        let id = this.id(aircraft)?;
+        let inputs = this.world.get().inputs(id).map_err(Error::from)?;
         flight::health_dict(
-            py,
+            slf.py(),
             &inputs,
-            self.entries[id.0 as usize].aircraft.engine_count(),
+            this.entries[id.0 as usize].aircraft.engine_count(),
         )
     }
 
     /// Advance `n` fixed steps of `dt`.
     #[pyo3(signature = (n=1))]
-    fn step(&mut self, py: Python<'_>, n: i64) -> PyResult<()> {
+    fn step(slf: &Bound<'_, Self>, n: i64) -> PyResult<()> {
         if n < 0 {
             return Err(Error::argument("n", format!("must be >= 0, got {n}")).into());
         }
-        self.run_steps(py, n as u64)
+        busy::write(slf)?.run_steps(slf.py(), n as u64)
     }
 
     /// Advance by `seconds` of simulated time (rounded to whole steps).
-    fn run(&mut self, py: Python<'_>, seconds: f64) -> PyResult<()> {
-        let s = arrays::finite("seconds", seconds)?;
-        if s < 0.0 {
+    fn run(slf: &Bound<'_, Self>, seconds: f64) -> PyResult<()> {
+        // Only counted in float64 (`seconds / dt` steps), never stored in float32, so any finite
+        // value is a duration; 1e300 s is as good as forever, and Ctrl-C stops it.
+        if !seconds.is_finite() {
+            return Err(Error::argument(
+                "seconds",
+                format!("must be finite, got {}", arrays::py_float(seconds)),
+            )
+            .into());
+        }
+        if seconds < 0.0 {
             return Err(Error::argument(
                 "seconds",
                 format!("must be >= 0, got {}", arrays::py_float(seconds)),
             )
             .into());
         }
-        let n = (seconds / self.dt as f64).round() as u64;
-        self.run_steps(py, n)
+        let mut this = busy::write(slf)?;
+        // Saturates at u64::MAX steps for an absurd `seconds`: Ctrl-C still stops it.
+        let n = (seconds / this.dt as f64).round() as u64;
+        this.run_steps(slf.py(), n)
     }
 
     /// The instrument signals of one aircraft (docs/model.md §8 names; units in `signal_units`).
     #[pyo3(signature = (aircraft=0))]
-    fn get_signals<'py>(&self, py: Python<'py>, aircraft: i64) -> PyResult<Bound<'py, PyDict>> {
-        let id = self.id(aircraft)?;
-        signals::to_dict(py, self.world.get().signals(id).map_err(Error::from)?)
+    fn get_signals<'py>(slf: &Bound<'py, Self>, aircraft: i64) -> PyResult<Bound<'py, PyDict>> {
+        let this = busy::read(slf)?;
+        let id = this.id(aircraft)?;
+        signals::to_dict(slf.py(), this.world.get().signals(id).map_err(Error::from)?)
     }
 
     /// The instrument signals of aircraft 0.
     #[getter(signals)]
-    fn signals_of_first<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
-        self.get_signals(py, 0)
+    fn signals_of_first<'py>(slf: &Bound<'py, Self>) -> PyResult<Bound<'py, PyDict>> {
+        Self::get_signals(slf, 0)
     }
 
     /// Signal name → unit for aircraft 0 (every name `signals` has).
     #[getter]
-    fn signal_units<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
-        signals::units_dict(py, self.entries[0].aircraft.engine_count())
+    fn signal_units<'py>(slf: &Bound<'py, Self>) -> PyResult<Bound<'py, PyDict>> {
+        let engines = busy::read(slf)?.entries[0].aircraft.engine_count();
+        signals::units_dict(slf.py(), engines)
     }
 
     /// The body state of one aircraft: `position` (m), `velocity` (m/s), `attitude` (quaternion
     /// x, y, z, w, body to world), `angular_velocity` (rad/s) and `wind` (m/s), world frame.
     #[pyo3(signature = (aircraft=0))]
-    fn get_state<'py>(&self, py: Python<'py>, aircraft: i64) -> PyResult<Bound<'py, PyDict>> {
-        let id = self.id(aircraft)?;
-        state_dict(py, &self.world.get(), id)
+    fn get_state<'py>(slf: &Bound<'py, Self>, aircraft: i64) -> PyResult<Bound<'py, PyDict>> {
+        let this = busy::read(slf)?;
+        let id = this.id(aircraft)?;
+        state_dict(slf.py(), &this.world.get(), id)
     }
 
     /// The body state of aircraft 0.
     #[getter(state)]
-    fn state_of_first<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
-        self.get_state(py, 0)
+    fn state_of_first<'py>(slf: &Bound<'py, Self>) -> PyResult<Bound<'py, PyDict>> {
+        Self::get_state(slf, 0)
     }
 
     /// Teleport one aircraft: the given parts of its state replace the current ones.
     #[pyo3(signature = (*, position=None, velocity=None, attitude=None, angular_velocity=None, aircraft=0))]
     fn set_state(
-        &mut self,
+        slf: &Bound<'_, Self>,
         position: Option<&Bound<'_, PyAny>>,
         velocity: Option<&Bound<'_, PyAny>>,
         attitude: Option<&Bound<'_, PyAny>>,
         angular_velocity: Option<&Bound<'_, PyAny>>,
         aircraft: i64,
     ) -> PyResult<()> {
-        Ok(guard(|| {
-            let id = self.id(aircraft)?;
-            let args = StateArgs {
+        let args = guard(|| {
+            Ok(StateArgs {
                 position: position.map(|p| arrays::vec3("position", p)).transpose()?,
                 velocity: velocity.map(|p| arrays::vec3("velocity", p)).transpose()?,
                 attitude: attitude.map(|p| arrays::quat("attitude", p)).transpose()?,
                 angular_velocity: angular_velocity
                     .map(|p| arrays::vec3("angular_velocity", p))
                     .transpose()?,
-            };
-            args.apply(self.world.get_mut(), id)
+            })
+        })?;
+        let mut this = busy::write(slf)?;
+        Ok(guard(|| {
+            let id = this.id(aircraft)?;
+            args.apply(this.world.get_mut(), id)
         })?)
     }
 
     /// Each panel of one aircraft after the last step: name, mirrored, alpha_deg, deflection_deg,
     /// cl, cd, cm, airspeed (m/s), force (N, world) and point (m, world).
     #[pyo3(signature = (aircraft=0))]
-    fn get_surfaces<'py>(&self, py: Python<'py>, aircraft: i64) -> PyResult<Bound<'py, PyList>> {
-        let id = self.id(aircraft)?;
-        surfaces_list(py, &self.world.get(), id)
+    fn get_surfaces<'py>(slf: &Bound<'py, Self>, aircraft: i64) -> PyResult<Bound<'py, PyList>> {
+        let this = busy::read(slf)?;
+        let id = this.id(aircraft)?;
+        surfaces_list(slf.py(), &this.world.get(), id)
     }
 
     /// The panels of aircraft 0.
     #[getter(surfaces)]
-    fn surfaces_of_first<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyList>> {
-        self.get_surfaces(py, 0)
+    fn surfaces_of_first<'py>(slf: &Bound<'py, Self>) -> PyResult<Bound<'py, PyList>> {
+        Self::get_surfaces(slf, 0)
     }
 
     /// Debug-draw segments `[M, 2, 3]` (m, world) and RGBA colors `[M, 4]` of one aircraft, or of
     /// all with `aircraft=None`.
     #[pyo3(signature = (aircraft=None))]
     fn debug_lines<'py>(
-        &self,
-        py: Python<'py>,
+        slf: &Bound<'py, Self>,
         aircraft: Option<i64>,
     ) -> PyResult<LineArrays<'py>> {
+        let this = busy::read(slf)?;
         let mut lines = Vec::new();
         let ids: Vec<AircraftId> = match aircraft {
-            Some(i) => vec![self.id(i)?],
-            None => (0..self.entries.len() as u32).map(AircraftId).collect(),
+            Some(i) => vec![this.id(i)?],
+            None => (0..this.entries.len() as u32).map(AircraftId).collect(),
         };
-        let world = self.world.get();
+        let world = this.world.get();
         for id in ids {
             world.debug_lines(id, &mut lines).map_err(Error::from)?;
         }
-        lines_to_arrays(py, &lines)
+        lines_to_arrays(slf.py(), &lines)
     }
 
     /// Put one aircraft in trimmed level flight at `airspeed` (m/s) and `altitude` (m) over where
     /// it is, keeping its heading, and set its controls; returns the trim.
     #[pyo3(signature = (airspeed=50.0, altitude=1000.0, *, aircraft=0))]
     fn trim<'py>(
-        &mut self,
-        py: Python<'py>,
+        slf: &Bound<'py, Self>,
         airspeed: f64,
         altitude: f64,
         aircraft: i64,
     ) -> PyResult<Bound<'py, PyDict>> {
+        let mut this = busy::write(slf)?;
         let t = guard(|| {
-            let id = self.id(aircraft)?;
-            let a = self.entries[id.0 as usize].aircraft.clone();
+            let id = this.id(aircraft)?;
+            let a = this.entries[id.0 as usize].aircraft.clone();
             let t = flight::solve_trim(&a, airspeed, altitude)?;
-            self.world.get_mut().retrim(id, &t)?;
+            this.world.get_mut().retrim(id, &t)?;
             Ok(t)
         })?;
-        flight::trim_dict(py, &t)
+        flight::trim_dict(slf.py(), &t)
     }
 
     /// Start again: every aircraft back where it was added, time 0; `seed` changes the gust seed.
     #[pyo3(signature = (*, seed=None))]
-    fn reset(&mut self, py: Python<'_>, seed: Option<i128>) -> PyResult<()> {
+    fn reset(slf: &Bound<'_, Self>, seed: Option<i128>) -> PyResult<()> {
+        let seed = seed.map(flight::seed_arg).transpose()?;
+        let mut this = busy::write(slf)?;
         if let Some(s) = seed {
-            self.seed = flight::seed_arg(s)?;
+            this.seed = s;
         }
-        wind::take_error(&self.wind_error);
-        self.world = Locked::new(guard_py(|| Ok(self.build_world(py)))?);
+        wind::take_error(&this.wind_error);
+        let world = guard_py(|| Ok(this.build_world(slf.py())))?;
+        this.world = Locked::new(world);
         Ok(())
     }
 
     /// The exact state of the simulation, for `restore`.
-    fn snapshot(&self) -> PyResult<Snapshot> {
+    fn snapshot(slf: &Bound<'_, Self>) -> PyResult<Snapshot> {
+        let this = busy::read(slf)?;
         Ok(guard(|| {
             Ok(Snapshot::new(
-                self.world.get().snapshot(),
-                self.uid,
-                self.entries.len(),
+                this.world.get().snapshot(),
+                this.uid,
+                this.entries.len(),
             ))
         })?)
     }
 
     /// Return to a snapshot of this simulation; the run continues bit-identically.
-    fn restore(&mut self, snapshot: PyRef<'_, Snapshot>) -> PyResult<()> {
+    fn restore(slf: &Bound<'_, Self>, snapshot: PyRef<'_, Snapshot>) -> PyResult<()> {
+        let mut this = busy::write(slf)?;
         Ok(guard(|| {
-            snapshot.check("Sim", self.uid, self.entries.len())?;
-            self.world.get_mut().restore(snapshot.world());
+            snapshot.check("Sim", this.uid, this.entries.len())?;
+            this.world.get_mut().restore(snapshot.world());
             Ok(())
         })?)
     }
 
     /// The validated definition of one aircraft as a dict (the TOML schema).
     #[pyo3(signature = (aircraft=0))]
-    fn definition<'py>(&self, py: Python<'py>, aircraft: i64) -> PyResult<Bound<'py, PyAny>> {
-        let id = self.id(aircraft)?;
-        definition::to_dict(py, self.entries[id.0 as usize].aircraft.def())
+    fn definition<'py>(slf: &Bound<'py, Self>, aircraft: i64) -> PyResult<Bound<'py, PyAny>> {
+        let this = busy::read(slf)?;
+        let id = this.id(aircraft)?;
+        definition::to_dict(slf.py(), this.entries[id.0 as usize].aircraft.def())
     }
 
-    fn __repr__(&self) -> String {
-        format!(
+    fn __repr__(slf: &Bound<'_, Self>) -> PyResult<String> {
+        let this = busy::read(slf)?;
+        Ok(format!(
             "Sim(aircraft={:?}, n={}, seed={}, dt={}, time={:.3})",
-            self.entries[0].aircraft.def().name,
-            self.entries.len(),
-            self.seed,
-            self.dt,
-            self.world.get().time()
-        )
+            this.entries[0].aircraft.def().name,
+            this.entries.len(),
+            this.seed,
+            this.dt,
+            this.world.get().time()
+        ))
     }
 }
