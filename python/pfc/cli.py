@@ -8,16 +8,24 @@
 
 The plots need the ``cli`` extra: ``pip install "pfc[cli]"`` (matplotlib and tqdm). Without it
 both commands still print their tables.
+
+Every argument is checked while the command line is parsed, before anything flies: a number that
+is not finite or out of its range, an aircraft that does not load, an output file (``--plot``,
+``--csv``) whose directory does not exist or cannot be written, or a plot format matplotlib cannot
+write. Each gets a one-line message naming the option and exit code 2, as do errors pfc raises
+(``pfc.PfcError``); Ctrl-C stops a command with a one-line message and exit code 130.
 """
 
 from __future__ import annotations
 
 import argparse
 import csv
+import math
+import os
 import sys
 from importlib import resources
 from pathlib import Path
-from typing import Any, Callable, Sequence
+from typing import Any, Callable, NoReturn, Sequence
 
 import numpy as np
 
@@ -54,6 +62,16 @@ FLY_COLUMNS = ("time", "x", "y", "z", "phase") + FLY_SIGNALS
 SAMPLE_HZ = 10
 #: Runs at least this long (simulated seconds) show a progress bar when tqdm is installed.
 PROGRESS_MIN_SECONDS = 300.0
+#: Longest ``pfc fly --seconds``: one simulated day. The pilot flies each step from Python (about
+#: 10 µs), so a day takes minutes and keeps 864 000 samples; a longer run is a typo.
+MAX_FLY_SECONDS = 86_400.0
+#: Largest magnitude of a float argument: pfc computes in float32 (``pfc.ArgumentError`` refuses
+#: more, ``out of range``).
+FLOAT32_MAX = float(np.finfo(np.float32).max)
+#: Exit code of a bad argument (argparse's) and of an error pfc raised.
+EXIT_USAGE = 2
+#: Exit code after Ctrl-C (128 + SIGINT, the shell's convention).
+EXIT_INTERRUPTED = 130
 
 
 def _matplotlib() -> Any | None:
@@ -78,17 +96,121 @@ def _progress(total: float, enabled: bool) -> Any | None:
     return tqdm(total=total, unit="sim s", desc="pfc fly", file=sys.stderr, leave=False)
 
 
-def _parse_wind(text: str | None) -> tuple[float, float, float] | None:
-    if text is None:
-        return None
+# -------------------------------------------------------------------------------------------
+# Argument checks (argparse ``type=`` functions: each returns the value or raises
+# ArgumentTypeError, which argparse reports as ``argument --name: <message>``)
+# -------------------------------------------------------------------------------------------
+
+
+def _finite(text: str) -> float:
+    """A finite float that fits in float32."""
     try:
-        speed_s, from_s = text.split(",")
-        return pfc.wind_from(float(speed_s), float(from_s))
+        value = float(text)
     except ValueError:
-        raise SystemExit(
-            f"pfc fly: --wind expects SPEED,FROM_DEG (m/s and compass degrees the wind blows "
-            f"from, e.g. 5,270), got {text!r}"
-        ) from None
+        raise argparse.ArgumentTypeError(f"expected a number, got {text!r}") from None
+    if not math.isfinite(value):
+        raise argparse.ArgumentTypeError(f"must be finite, got {text!r}")
+    if abs(value) > FLOAT32_MAX:
+        raise argparse.ArgumentTypeError(
+            f"out of range: {text} does not fit in float32 (|x| <= {FLOAT32_MAX:.7g})"
+        )
+    return value
+
+
+def _seconds(text: str) -> float:
+    """Simulated seconds of ``pfc fly``: in (0, MAX_FLY_SECONDS]."""
+    value = _finite(text)
+    if not 0.0 < value <= MAX_FLY_SECONDS:
+        raise argparse.ArgumentTypeError(
+            f"must be a number of seconds in (0, {MAX_FLY_SECONDS:g}] (MAX_FLY_SECONDS, one "
+            f"simulated day), got {text}"
+        )
+    return value
+
+
+def _seed(text: str) -> int:
+    """A gust seed: an integer in [0, 2**64), as ``pfc.Sim(seed=)`` takes."""
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected an integer, got {text!r}") from None
+    if not 0 <= value < 2**64:
+        raise argparse.ArgumentTypeError(f"must be an integer in [0, 2**64), got {text}")
+    return value
+
+
+def _wind(text: str) -> tuple[float, float, float]:
+    """``SPEED,FROM_DEG`` (m/s >= 0, compass degrees) as the wind vector of ``pfc.wind_from``."""
+    parts = text.split(",")
+    if len(parts) != 2:
+        raise argparse.ArgumentTypeError(
+            f"expects SPEED,FROM_DEG (m/s and compass degrees the wind blows from, e.g. 5,270), "
+            f"got {text!r}"
+        )
+    speed, from_deg = (_finite(p) for p in parts)
+    if speed < 0.0:
+        raise argparse.ArgumentTypeError(f"the speed must be >= 0 m/s, got {parts[0]}")
+    return pfc.wind_from(speed, from_deg)
+
+
+def _wind_text(text: str) -> str:
+    """A ``--wind`` argument, checked with ``_wind`` and kept as typed (for the plot's title)."""
+    _wind(text)
+    return text
+
+
+def _aircraft(text: str) -> str:
+    """A preset name or a TOML file that loads (``pfc.aircraft_definition``)."""
+    try:
+        pfc.aircraft_definition(text)
+    except pfc.PfcError as e:
+        # The option already names the argument: "argument --aircraft: unknown preset ...".
+        raise argparse.ArgumentTypeError(str(e).removeprefix("aircraft: ")) from None
+    return text
+
+
+def _output(text: str) -> str:
+    """A file the command can write: not a directory, in a directory that exists and that (or the
+    file itself, when it exists) is writable. Checked up front, not after the whole flight."""
+    path = Path(text)
+    if text == "":
+        raise argparse.ArgumentTypeError("expected a file name, got ''")
+    if path.is_dir():
+        raise argparse.ArgumentTypeError(f"cannot write {text!r}: it is a directory")
+    folder = path.parent
+    if not folder.is_dir():
+        raise argparse.ArgumentTypeError(
+            f"cannot write {text!r}: the directory {str(folder)!r} does not exist"
+        )
+    target, mode = (path, os.W_OK) if path.exists() else (folder, os.W_OK | os.X_OK)
+    if not os.access(target, mode):
+        raise argparse.ArgumentTypeError(f"cannot write {text!r}: permission denied")
+    return text
+
+
+def _plot(text: str) -> str:
+    """A ``--plot`` file: writable (``_output``), in a format matplotlib writes (any name when
+    matplotlib is missing: no plot is written then)."""
+    _output(text)
+    try:
+        from matplotlib.backend_bases import FigureCanvasBase
+    except ImportError:
+        return text
+    formats = FigureCanvasBase.get_supported_filetypes()
+    suffix = Path(text).suffix.lstrip(".").lower()
+    if suffix not in formats:
+        raise argparse.ArgumentTypeError(
+            f"cannot plot to {text!r}: the file name must end in one of "
+            f"{', '.join('.' + f for f in sorted(formats))}"
+        )
+    return text
+
+
+class _Parser(argparse.ArgumentParser):
+    """argparse with its errors on one line, ``pfc fly: argument --seconds: ...``, exit code 2."""
+
+    def error(self, message: str) -> NoReturn:
+        self.exit(EXIT_USAGE, f"{self.prog}: {message} (see {self.prog} --help)\n")
 
 
 # -------------------------------------------------------------------------------------------
@@ -209,7 +331,7 @@ def plot_flight(path: Path, flight: dict[str, np.ndarray], title: str) -> bool:
 
 
 def _cmd_fly(args: argparse.Namespace) -> int:
-    wind = _parse_wind(args.wind)
+    wind = _wind(args.wind) if args.wind else None
     flight = fly(
         args.aircraft, args.seconds, wind, seed=args.seed, progress=not args.no_progress
     )
@@ -337,9 +459,7 @@ def _cmd_polar(args: argparse.Namespace) -> int:
 
 
 def build_parser() -> argparse.ArgumentParser:
-    p = argparse.ArgumentParser(
-        prog="pfc", description="pfc: a force-based fixed-wing flight model on rapier."
-    )
+    p = _Parser(prog="pfc", description="pfc: a force-based fixed-wing flight model on rapier.")
     p.add_argument("--version", action="version", version=f"pfc {pfc.__version__}")
     sub = p.add_subparsers(dest="command", required=True)
 
@@ -350,17 +470,31 @@ def build_parser() -> argparse.ArgumentParser:
         f"{pfc.Pilot.DEFAULTS['target_altitude']:g} m, {pfc.Pilot.DEFAULTS['turn_deg']:g} deg "
         "turn, cruise) and print the main signals once per simulated second.",
     )
-    f.add_argument("--aircraft", default=pfc.PRESETS[0], help="preset name or TOML file")
-    f.add_argument("--seconds", type=float, default=120.0, help="simulated time (default 120)")
+    f.add_argument(
+        "--aircraft", type=_aircraft, default=pfc.PRESETS[0], help="preset name or TOML file"
+    )
+    f.add_argument(
+        "--seconds",
+        type=_seconds,
+        default=120.0,
+        help=f"simulated time, s (default 120, at most {MAX_FLY_SECONDS:g})",
+    )
     f.add_argument(
         "--wind",
+        type=_wind_text,
         metavar="SPEED,FROM_DEG",
         help="steady wind: speed in m/s and the compass direction it blows from, e.g. 5,270",
     )
-    f.add_argument("--seed", type=int, default=0, help="gust seed")
-    f.add_argument("--plot", default="flight.png", help="PNG to write (default flight.png)")
+    f.add_argument("--seed", type=_seed, default=0, help="gust seed, 0 .. 2**64-1")
+    f.add_argument(
+        "--plot", type=_plot, default="flight.png", help="PNG to write (default flight.png)"
+    )
     f.add_argument("--no-plot", dest="plot", action="store_const", const=None)
-    f.add_argument("--csv", help=f"CSV of the flight to write, columns {', '.join(FLY_COLUMNS)}")
+    f.add_argument(
+        "--csv",
+        type=_output,
+        help=f"CSV of the flight to write, columns {', '.join(FLY_COLUMNS)}",
+    )
     f.add_argument("--no-progress", action="store_true", help="no progress bar")
     f.set_defaults(run=_cmd_fly)
 
@@ -368,10 +502,16 @@ def build_parser() -> argparse.ArgumentParser:
         "polar",
         help="plot Cl, Cd and L/D of a surface for both lift models against NACA 0015 data",
     )
-    q.add_argument("--aircraft", default=pfc.PRESETS[0], help="preset name or TOML file")
+    q.add_argument(
+        "--aircraft", type=_aircraft, default=pfc.PRESETS[0], help="preset name or TOML file"
+    )
     q.add_argument("--surface", help="surface name or index (default: the first)")
-    q.add_argument("--deflection", type=float, default=0.0, help="control deflection, deg")
-    q.add_argument("--plot", default="polar.png", help="PNG to write (default polar.png)")
+    q.add_argument(
+        "--deflection", type=_finite, default=0.0, help="control deflection, deg (clamped to ±45)"
+    )
+    q.add_argument(
+        "--plot", type=_plot, default="polar.png", help="PNG to write (default polar.png)"
+    )
     q.add_argument("--no-plot", dest="plot", action="store_const", const=None)
     q.set_defaults(run=_cmd_polar)
 
@@ -387,7 +527,13 @@ def main(argv: Sequence[str] | None = None) -> int:
         return int(args.run(args))
     except pfc.PfcError as e:
         print(f"pfc {args.command}: {e}", file=sys.stderr)
-        return 2
+        return EXIT_USAGE
+    except KeyboardInterrupt:
+        print(f"pfc {args.command}: interrupted", file=sys.stderr)
+        return EXIT_INTERRUPTED
+    except OSError as e:
+        print(f"pfc {args.command}: {e}", file=sys.stderr)
+        return 1
 
 
 if __name__ == "__main__":
