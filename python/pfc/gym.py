@@ -66,6 +66,32 @@ def _wrap180(deg: float) -> float:
     return (deg + 180.0) % 360.0 - 180.0
 
 
+def _action(action: Any) -> np.ndarray:
+    """An action as 4 float64s clipped to [-1, 1], or ``pfc.ArgumentError`` naming ``action``.
+
+    The length the action claims is checked before numpy reads it, so a sequence that claims
+    10**12 items is refused instead of converted."""
+    try:
+        claimed: int | None = len(action)
+    except TypeError:
+        claimed = None
+    a = None
+    if claimed in (None, 4):
+        try:
+            a = np.asarray(action, dtype=np.float64)
+        except (TypeError, ValueError):
+            pass
+    if a is None or a.shape != (4,):
+        shape = a.shape if a is not None else getattr(action, "shape", None)
+        got = f"shape {shape}" if shape is not None else f"a {type(action).__name__} of length {claimed}"
+        e = pfc.ArgumentError(
+            f"action: expected 4 floats (pitch, roll, yaw, throttle in [-1, 1]), got {got}"
+        )
+        e.argument = "action"
+        raise e
+    return np.clip(a, -1.0, 1.0)
+
+
 class FixedWingEnv(gymnasium.Env[np.ndarray, np.ndarray]):
     """Hold altitude and turn to a target heading (see the module docs)."""
 
@@ -128,7 +154,7 @@ class FixedWingEnv(gymnasium.Env[np.ndarray, np.ndarray]):
     def step(
         self, action: np.ndarray
     ) -> tuple[np.ndarray, float, bool, bool, dict[str, Any]]:
-        a = np.clip(np.asarray(action, dtype=np.float64), -1.0, 1.0)
+        a = _action(action)
         self.sim.set_controls(
             pitch=float(a[0]), roll=float(a[1]), yaw=float(a[2]), throttle=0.5 * (float(a[3]) + 1.0)
         )
