@@ -2,11 +2,21 @@
 
 One section per defect class: float64 values that do not fit the float32 the core computes in,
 Rust panics reaching Python, rejected calls that still changed state, boolean masks, thread
-counts, trims under the ground, and definitions given as any ``Mapping``.
+counts, trims under the ground, definitions given as any ``Mapping``; then arguments that killed
+the process (a definition that contains itself or nests 200 000 deep, a sequence that claims 10¹²
+items), snapshots of non-finite controls, Ctrl-C during long calls, re-entrant and cross-thread
+calls (``BusyError``), and the Fleet's own arrays made read-only or reinterpreted in place.
+
+A reproducer that used to kill the interpreter (a segfault, an abort, a hang) runs in a child
+interpreter, so that it fails its test instead of ending the whole session.
 """
 
 from __future__ import annotations
 
+import json
+import subprocess
+import sys
+import textwrap
 import types
 
 import numpy as np
@@ -212,3 +222,584 @@ def test_definition_as_any_mapping() -> None:
     surfaces = [types.MappingProxyType(s) for s in d["surfaces"]]
     nested = types.MappingProxyType({**d, "surfaces": surfaces})
     assert pfc.aircraft_definition(nested) == pfc.aircraft_definition(d)
+
+
+# 8. Arguments that killed the process ----------------------------------------------------------
+#
+# Each snippet runs in a child interpreter (a crash there fails the test, not the session), which
+# prints the class, the argument (or definition path) and the message of the PfcError it raised.
+
+CHILD_TIMEOUT_S = 60.0  # a hang guard, not a timing assertion
+
+CHILD_PRELUDE = """
+import json, os, signal, sys, threading, time
+import numpy as np
+import pfc
+def report(e):
+    print(json.dumps([type(e).__name__, getattr(e, "argument", getattr(e, "path", None)), str(e)]))
+"""
+
+
+def run_child(body: str) -> subprocess.CompletedProcess[str]:
+    code = CHILD_PRELUDE + textwrap.dedent(body)
+    return subprocess.run(
+        [sys.executable, "-c", code],
+        capture_output=True,
+        text=True,
+        timeout=CHILD_TIMEOUT_S,
+        check=False,
+    )
+
+
+def child_error(snippet: str) -> list[object]:
+    """The [class, argument or path, message] of the PfcError ``snippet`` raises in a child."""
+    r = run_child(
+        f"""
+try:
+{textwrap.indent(textwrap.dedent(snippet), "    ")}
+except pfc.PfcError as e:
+    report(e)
+else:
+    print(json.dumps(None))
+"""
+    )
+    assert r.returncode == 0, f"the child died (exit {r.returncode}): {r.stderr[-2000:]}"
+    return json.loads(r.stdout.strip().splitlines()[-1])
+
+
+DEEP = "x = []\nfor _ in range(200_000):\n    x = [x]\n"
+HUGE = "range(10**12)"  # claims 10**12 items; converting it reserved 8 TB and aborted
+SPREAD = "np.broadcast_to(0.0, (10**12,))"  # 8 bytes of memory, 10**12 items
+
+CRASHES = {
+    "definition containing itself": (
+        'd = pfc.aircraft_definition("trainer"); d["self"] = d; pfc.Sim(d)',
+        ["DefinitionError", "self",
+         "self: the definition contains itself: this dict or list is also one of its own "
+         "parents, so it has no end"],
+    ),
+    "surface list containing itself": (
+        'd = pfc.aircraft_definition("trainer"); d["surfaces"].append(d["surfaces"]); pfc.Sim(d)',
+        ["DefinitionError", "surfaces[4]",
+         "surfaces[4]: the definition contains itself: this dict or list is also one of its own "
+         "parents, so it has no end"],
+    ),
+    # The definition, `surfaces` and 14 lists nest 16 deep; the 17th container is refused.
+    "lists nested 200 000 deep": (
+        DEEP + 'pfc.aircraft_definition({"surfaces": x})',
+        ["DefinitionError", "surfaces" + "[0]" * 15,
+         "surfaces" + "[0]" * 15 + ": nested too deep: a definition nests at most 16 dicts and "
+         "lists (MAX_DEFINITION_DEPTH)"],
+    ),
+    "a mapping that claims 10**12 entries": (
+        "import collections.abc\n"
+        "class Huge(collections.abc.Mapping):\n"
+        "    def __getitem__(self, k): return 0.0\n"
+        "    def __len__(self): return 10**12\n"
+        "    def __iter__(self): return iter(str(i) for i in range(10**12))\n"
+        'pfc.Sim({"engine": Huge()})',
+        ["DefinitionError", "engine",
+         "engine: too long: a dict or list of a definition has at most 4096 entries "
+         "(MAX_DEFINITION_ITEMS), got 1000000000000"],
+    ),
+    "an array of 10**12 values in a definition": (
+        f'pfc.Sim({{"inertia": {SPREAD}}})',
+        ["DefinitionError", "inertia",
+         "inertia: too long: a dict or list of a definition has at most 4096 entries "
+         "(MAX_DEFINITION_ITEMS), got 1000000000000"],
+    ),
+    "failed_engines=range(10**12)": (
+        f"pfc.Sim().set_health(failed_engines={HUGE})",
+        ["ArgumentError", "failed_engines",
+         "failed_engines: expected at most 32 integers, got a range of length 1000000000000"],
+    ),
+    "failed_engines from an endless generator": (
+        "pfc.Sim().set_health(failed_engines=(1 for _ in iter(int, 1)))",
+        ["ArgumentError", "failed_engines",
+         "failed_engines: expected a sequence of at most 32 integers, got generator"],
+    ),
+    "Sim(wind=range(10**12))": (
+        f"pfc.Sim(wind={HUGE})",
+        ["WindError", None,
+         "wind: expected None, 3 floats (m/s, world frame), a callable (position, time) -> "
+         "vector or an object with a wind(position, time) method, got a range of length "
+         "1000000000000"],
+    ),
+    "Fleet(wind=<10**12 values>)": (
+        f"pfc.Fleet(n=2, wind={SPREAD})",
+        ["WindError", None,
+         "wind: expected None, 3 floats (m/s, world frame), a callable (position, time) -> "
+         "vector or an object with a wind(position, time) method, got an array of shape "
+         "(1000000000000,)"],
+    ),
+    "a wind callable returning range(10**12)": (
+        f"pfc.Sim(wind=lambda p, t: {HUGE}).step()",
+        ["WindError", None,
+         "wind: the wind callable must return 3 finite floats (m/s, world frame), got a range "
+         "of length 1000000000000"],
+    ),
+    "Sim.set_state(position=range(10**12))": (
+        f"pfc.Sim().set_state(position={HUGE})",
+        ["ShapeError", "position",
+         "position: expected 3 floats (shape (3,)), got a range of length 1000000000000"],
+    ),
+    "Fleet.reset(range(10**12))": (
+        f"pfc.Fleet(n=4).reset({HUGE})",
+        ["ArgumentError", "indices",
+         "indices: expected at most 1048576 indices (MAX_FLEET), got a range of length "
+         "1000000000000"],
+    ),
+    "Fleet.set_state(position=range(10**12))": (
+        f"pfc.Fleet(n=4).set_state(position={HUGE})",
+        ["ShapeError", "position",
+         "position: expected a float array of shape (4, 3), got a range of length 1000000000000"],
+    ),
+    "surface_coefficients(alpha_deg=<10**12 values>)": (
+        f'pfc.surface_coefficients("trainer", 0, {SPREAD})',
+        ["ArgumentError", "alpha_deg",
+         "alpha_deg: expected at most 1048576 angles (MAX_ANGLES), got float64 (1000000000000,)"],
+    ),
+}  # fmt: skip
+
+
+@pytest.mark.parametrize("case", sorted(CRASHES))
+def test_arguments_that_killed_the_process_raise_named_errors(case: str) -> None:
+    snippet, expected = CRASHES[case]
+    assert child_error(snippet) == expected
+
+
+def test_bounded_conversions_still_accept_ordinary_values() -> None:
+    d = pfc.aircraft_definition("trainer")
+    d["inertia"] = np.array(d["inertia"])  # a numpy array is read through tolist
+    assert pfc.aircraft_definition(d) == pfc.aircraft_definition("trainer")
+    sim = pfc.Sim("twin", wind=np.array([1.0, 0.0, 0.0]))
+    sim.set_health(failed_engines=np.array([2]))
+    assert sim.get_health()["failed_engines"] == [2]
+    sim.set_health(failed_engines=(e for e in [1]))
+    assert sim.get_health()["failed_engines"] == [1]
+    with pytest.raises(pfc.ArgumentError, match=r"^failed_engines\[0\]: expected an integer") as e:
+        sim.set_health(failed_engines=[1.5])
+    assert e.value.argument == "failed_engines[0]"
+    # A strided view of angles is read element by element (it raised numpy's TypeError).
+    cl, _, _ = pfc.surface_coefficients("trainer", 0, np.arange(0.0, 10.0)[::2])
+    cl_dense, _, _ = pfc.surface_coefficients("trainer", 0, [0.0, 2.0, 4.0, 6.0, 8.0])
+    assert np.array_equal(cl, cl_dense)
+
+
+# 9. Snapshots of non-finite controls -----------------------------------------------------------
+
+
+def test_fleet_snapshot_refuses_non_finite_controls_and_saves_finite_ones_exactly() -> None:
+    f = pfc.Fleet(n=3)
+    f.trim()
+    f.controls[0, 0] = np.nan
+    with pytest.raises(pfc.SnapshotError, match=r"aircraft 0's pitch \(controls\[0, 0\]\) is nan"):
+        f.snapshot()
+    f.controls[0, 0] = 0.0
+    f.controls[2, 3] = np.inf
+    with pytest.raises(pfc.SnapshotError, match=r"aircraft 2's throttle \(controls\[2, 3\]\) is inf"):
+        f.snapshot()
+    f.controls[2, 3] = 0.7
+    saved = f.controls.copy()
+    snap = f.snapshot()
+    f.step(n=10)
+    obs = f.observations.copy()
+    f.controls[:] = 0.25
+    f.restore(snap)
+    assert np.array_equal(f.controls, saved)
+    f.step(n=10)
+    assert np.array_equal(f.observations, obs)  # the same controls flew the same way
+
+
+def test_no_non_finite_control_enters_a_sim_and_snapshots_save_them_exactly() -> None:
+    sim = pfc.Sim()
+    sim.trim()
+    before = sim.controls
+    for bad in (np.nan, np.inf, -np.inf, BIG):
+        for name in ("pitch", "roll", "yaw", "throttle", "flaps"):
+            with pytest.raises(pfc.ArgumentError, match=f"^{name}: ") as e:
+                sim.set_controls(**{name: bad})
+            assert e.value.argument == name
+    assert sim.controls == before
+    # The other ways controls change: a trim and the pilot set finite values.
+    pilot = pfc.Pilot()
+    for _ in range(50):
+        c = pilot.fly(sim)
+        sim.step()
+        assert all(np.isfinite(v) for v in c.values())
+    sim.set_controls(pitch=0.123456789, roll=-0.3, yaw=0.05, throttle=0.987654321, flaps=0.5)
+    saved = sim.controls
+    snap = sim.snapshot()
+    sim.set_controls(pitch=0.0, roll=0.0, yaw=0.0, throttle=0.0, flaps=0.0)
+    sim.restore(snap)
+    assert sim.controls == saved
+
+
+# 10. Ctrl-C during long calls ------------------------------------------------------------------
+#
+# The child starts the long call on its main thread; a timer thread sends it SIGINT after about a
+# second. The call must raise KeyboardInterrupt at a step boundary, leaving the object consistent:
+# the child prints what it found.
+
+INTERRUPT = """
+def interrupt_soon():
+    time.sleep(1.0)
+    os.kill(os.getpid(), signal.SIGINT)
+threading.Thread(target=interrupt_soon, daemon=True).start()
+"""
+
+
+def interrupted(setup: str, call: str, check: str) -> dict[str, object]:
+    r = run_child(
+        setup
+        + INTERRUPT
+        + f"""
+try:
+    {call}
+except KeyboardInterrupt:
+{textwrap.indent(textwrap.dedent(check), "    ")}
+else:
+    print(json.dumps("the call returned"))
+"""
+    )
+    assert r.returncode == 0, f"the child died (exit {r.returncode}): {r.stderr[-2000:]}"
+    return json.loads(r.stdout.strip().splitlines()[-1])
+
+
+SIM_CHECK = """
+state = sim.state
+replay = pfc.Sim(); replay.trim(); replay.step(sim.steps)  # the same steps, uninterrupted
+print(json.dumps({
+    "steps": sim.steps,
+    "time_is_steps_times_dt": sim.time == sim.steps * sim.dt,
+    "finite": bool(all(np.all(np.isfinite(v)) for v in state.values())),
+    "replay_identical": all(np.array_equal(state[k], replay.state[k]) for k in state)
+                        and sim.signals == replay.signals,
+}))
+"""
+
+
+@pytest.mark.parametrize("call", ["sim.step(2**40)", "sim.run(1e300)"])
+def test_ctrl_c_stops_a_long_sim_call_at_a_step_boundary(call: str) -> None:
+    out = interrupted("sim = pfc.Sim(); sim.trim()\n", call, SIM_CHECK)
+    assert out == {
+        "steps": out["steps"],
+        "time_is_steps_times_dt": True,
+        "finite": True,
+        "replay_identical": True,
+    }
+    assert isinstance(out["steps"], int) and 0 < out["steps"] < 2**40
+
+
+def test_ctrl_c_stops_a_sim_with_a_python_wind() -> None:
+    check = """
+sim.step()  # usable afterwards: no call is left running
+print(json.dumps({
+    "time_is_steps_times_dt": sim.time == sim.steps * sim.dt,
+    "finite": bool(np.all(np.isfinite(sim.state["position"]))),
+    "stepped": 0 < sim.steps < 2**40,
+}))
+"""
+    out = interrupted(
+        "sim = pfc.Sim(wind=lambda p, t: (3.0, 0.0, 0.0)); sim.trim()\n", "sim.step(2**40)", check
+    )
+    assert out == {"time_is_steps_times_dt": True, "finite": True, "stepped": True}
+
+
+def test_ctrl_c_stops_every_world_of_a_fleet_at_the_same_step() -> None:
+    check = """
+replay = pfc.Fleet(n=96); replay.trim(); replay.step(n=f.steps)
+print(json.dumps({
+    "steps": f.steps,
+    "time_is_steps_times_dt": f.time == f.steps * f.dt,
+    "observations_of_that_step": bool(np.array_equal(f.observations, replay.observations)),
+    "signals_of_that_step": bool(np.array_equal(f.signal_array, replay.signal_array)),
+}))
+"""
+    # 96 aircraft: two worlds per thread on two cores, more than one world in any case.
+    out = interrupted("f = pfc.Fleet(n=96); f.trim()\n", "f.step(n=2**40)", check)
+    assert out == {
+        "steps": out["steps"],
+        "time_is_steps_times_dt": True,
+        "observations_of_that_step": True,
+        "signals_of_that_step": True,
+    }
+    assert isinstance(out["steps"], int) and 0 < out["steps"] < 2**40
+
+
+# 11. Re-entrant and cross-thread calls ---------------------------------------------------------
+
+BUSY = "is busy: it was called while one of its own calls runs"
+
+
+def sim_calls(sim: pfc.Sim, snap: pfc.Snapshot) -> dict[str, object]:
+    """One call of every public attribute of a Sim (and of Pilot.fly on it)."""
+    return {
+        "add_aircraft": lambda: sim.add_aircraft(),
+        "aircraft_count": lambda: sim.aircraft_count,
+        "ccd": lambda: sim.ccd,
+        "controls": lambda: sim.controls,
+        "debug_lines": lambda: sim.debug_lines(),
+        "definition": lambda: sim.definition(),
+        "dt": lambda: sim.dt,
+        "get_controls": lambda: sim.get_controls(),
+        "get_health": lambda: sim.get_health(),
+        "get_signals": lambda: sim.get_signals(),
+        "get_state": lambda: sim.get_state(),
+        "get_surfaces": lambda: sim.get_surfaces(),
+        "reset": lambda: sim.reset(),
+        "restore": lambda: sim.restore(snap),
+        "run": lambda: sim.run(1.0),
+        "seed": lambda: sim.seed,
+        "set_controls": lambda: sim.set_controls(pitch=0.1),
+        "set_health": lambda: sim.set_health(hull=0.5),
+        "set_state": lambda: sim.set_state(position=(0.0, 500.0, 0.0)),
+        "signal_units": lambda: sim.signal_units,
+        "signals": lambda: sim.signals,
+        "snapshot": lambda: sim.snapshot(),
+        "state": lambda: sim.state,
+        "step": lambda: sim.step(),
+        "steps": lambda: sim.steps,
+        "surfaces": lambda: sim.surfaces,
+        "time": lambda: sim.time,
+        "trim": lambda: sim.trim(),
+        "__repr__": lambda: repr(sim),
+        "Pilot.fly": lambda: pfc.Pilot().fly(sim),
+    }
+
+
+def public(cls: type) -> set[str]:
+    return {n for n in dir(cls) if not n.startswith("_")} | {"__repr__"}
+
+
+def test_every_sim_call_from_its_own_wind_callback_raises_busy_error() -> None:
+    results: dict[str, str] = {}
+    holder: dict[str, pfc.Sim] = {}
+
+    def wind(position: np.ndarray, time: float) -> tuple[float, float, float]:
+        if not results:
+            for name, call in sim_calls(holder["sim"], snap).items():
+                try:
+                    call()
+                    results[name] = "returned"
+                except pfc.BusyError as e:
+                    results[name] = str(e)
+        return (0.0, 0.0, 0.0)
+
+    sim = pfc.Sim(wind=wind)
+    holder["sim"] = sim
+    snap = sim.snapshot()
+    sim.step()  # the callback swallowed the errors: the step completes
+    assert set(results) == public(pfc.Sim) | {"Pilot.fly"}
+    message = (
+        "Sim is busy: it was called while one of its own calls runs (from its wind callback, a "
+        "signal handler, or another thread while it steps); a Sim runs one call at a time, so "
+        "wait for that call to return"
+    )
+    assert results == {name: message for name in results}
+    assert sim.steps == 1 and sim.aircraft_count == 1 and sim.get_health()["hull"] == 1.0
+
+
+def test_a_busy_error_from_the_wind_callback_stops_the_step_and_leaves_the_sim_usable() -> None:
+    holder: dict[str, pfc.Sim] = {}
+
+    def wind(position: np.ndarray, time: float) -> tuple[float, float, float]:
+        holder["sim"].step()
+        return (0.0, 0.0, 0.0)
+
+    sim = pfc.Sim(wind=wind)
+    holder["sim"] = sim
+    with pytest.raises(pfc.BusyError, match="^Sim is busy: ") as e:
+        sim.step(5)
+    assert isinstance(e.value, RuntimeError) and isinstance(e.value, pfc.PfcError)
+    assert sim.steps == 1  # the step the callback ran in completed (with no wind), then it raised
+    assert sim.state["position"].shape == (3,)
+
+
+FLEET_PROBES = """
+f = pfc.Fleet(n=8)
+snap = f.snapshot()
+calls = {
+    "aircraft_count": lambda: f.aircraft_count, "ccd": lambda: f.ccd,
+    "controls": lambda: f.controls, "definition": lambda: f.definition(), "dt": lambda: f.dt,
+    "n": lambda: f.n, "observations": lambda: f.observations, "reset": lambda: f.reset(),
+    "restore": lambda: f.restore(snap), "seed": lambda: f.seed,
+    "set_state": lambda: f.set_state(position=[[0.0, 500.0, 0.0]] * 8),
+    "signal_array": lambda: f.signal_array, "signal_columns": lambda: f.signal_columns,
+    "signal_units": lambda: f.signal_units, "signals": lambda: f.signals,
+    "snapshot": lambda: f.snapshot(), "spawn_positions": lambda: f.spawn_positions,
+    "step": lambda: f.step(), "steps": lambda: f.steps, "threads": lambda: f.threads,
+    "time": lambda: f.time, "trim": lambda: f.trim(), "__repr__": lambda: repr(f),
+    "__len__": lambda: len(f),
+}
+obj, long_call = f, lambda: f.step(n=2**40)
+"""
+
+SIM_PROBES = """
+sim = pfc.Sim()
+snap = sim.snapshot()
+calls = {name: getattr(sim, name) for name in ()}
+""" + "\n".join(
+    f"calls[{name!r}] = lambda: {expr}"
+    for name, expr in {
+        "add_aircraft": "sim.add_aircraft()", "aircraft_count": "sim.aircraft_count",
+        "ccd": "sim.ccd", "controls": "sim.controls", "debug_lines": "sim.debug_lines()",
+        "definition": "sim.definition()", "dt": "sim.dt", "get_controls": "sim.get_controls()",
+        "get_health": "sim.get_health()", "get_signals": "sim.get_signals()",
+        "get_state": "sim.get_state()", "get_surfaces": "sim.get_surfaces()",
+        "reset": "sim.reset()", "restore": "sim.restore(snap)", "run": "sim.run(1.0)",
+        "seed": "sim.seed", "set_controls": "sim.set_controls(pitch=0.1)",
+        "set_health": "sim.set_health(hull=0.5)",
+        "set_state": "sim.set_state(position=(0.0, 500.0, 0.0))",
+        "signal_units": "sim.signal_units", "signals": "sim.signals",
+        "snapshot": "sim.snapshot()", "state": "sim.state", "step": "sim.step()",
+        "steps": "sim.steps", "surfaces": "sim.surfaces", "time": "sim.time",
+        "trim": "sim.trim()", "__repr__": "repr(sim)", "Pilot.fly": "pfc.Pilot().fly(sim)",
+    }.items()
+) + """
+obj, long_call = sim, lambda: sim.step(2**40)
+"""
+
+# Another thread waits until the long call runs (a read raises BusyError), calls everything, then
+# ends the long call with SIGINT; the main thread reports what the other thread saw.
+FROM_ANOTHER_THREAD = """
+seen = {}
+def probe():
+    while True:
+        try:
+            obj.steps
+        except pfc.BusyError:
+            break
+    for name, call in calls.items():
+        try:
+            call()
+            seen[name] = "returned"
+        except pfc.BusyError as e:
+            seen[name] = str(e)
+    os.kill(os.getpid(), signal.SIGINT)
+threading.Thread(target=probe, daemon=True).start()
+try:
+    long_call()
+except KeyboardInterrupt:
+    obj.steps  # usable again
+    print(json.dumps(seen))
+"""
+
+
+@pytest.mark.parametrize("kind", ["Sim", "Fleet"])
+def test_every_call_from_another_thread_during_a_step_raises_busy_error(kind: str) -> None:
+    probes = SIM_PROBES if kind == "Sim" else FLEET_PROBES
+    r = run_child(probes + FROM_ANOTHER_THREAD)
+    assert r.returncode == 0, r.stderr[-2000:]
+    seen = json.loads(r.stdout.strip().splitlines()[-1])
+    cls = pfc.Sim if kind == "Sim" else pfc.Fleet
+    extra = {"Pilot.fly"} if kind == "Sim" else {"__len__"}
+    assert set(seen) == public(cls) | extra
+    message = (
+        f"{kind} is busy: it was called while one of its own calls runs (from its wind callback, "
+        f"a signal handler, or another thread while it steps); a {kind} runs one call at a time, "
+        "so wait for that call to return"
+    )
+    assert seen == {name: message for name in seen}
+
+
+# 12. The Fleet's own arrays, made read-only or reinterpreted in place ---------------------------
+
+
+def fleet_calls(f: pfc.Fleet, snap: pfc.Snapshot) -> dict[str, object]:
+    return {
+        "step": lambda: f.step(),
+        "step(controls)": lambda: f.step(np.zeros((4, 5), np.float32)),
+        "trim": lambda: f.trim(),
+        "reset": lambda: f.reset(),
+        "reset(indices)": lambda: f.reset([1]),
+        "restore": lambda: f.restore(snap),
+        "set_state": lambda: f.set_state(position=[[0.0, 500.0, 0.0]] * 4),
+    }
+
+
+@pytest.mark.parametrize(
+    ("array", "make_read_only", "callers"),
+    [
+        ("controls", lambda f: f.controls, ["step", "step(controls)", "trim", "reset",
+                                            "reset(indices)", "restore"]),
+        ("observations", lambda f: f.observations.base, None),
+        ("signal_array", lambda f: f.signal_array.base, None),
+    ],
+)  # fmt: skip
+def test_a_read_only_fleet_array_is_refused_by_name_and_nothing_changes(
+    array: str, make_read_only: object, callers: list[str] | None
+) -> None:
+    f = pfc.Fleet(n=4)
+    f.step(n=3)
+    snap = f.snapshot()
+    f.step(n=2)
+    obs, sig, ctrl = f.observations.copy(), f.signal_array.copy(), f.controls.copy()
+    make_read_only(f).flags.writeable = False  # type: ignore[operator]
+    calls = fleet_calls(f, snap)
+    for name in callers or list(calls):
+        with pytest.raises(pfc.ArgumentError, match=f"^{array}: the Fleet cannot write") as e:
+            calls[name]()  # type: ignore[operator]
+        assert e.value.argument == array, name
+        assert f.steps == 5 and np.array_equal(f.observations, obs), name
+        assert np.array_equal(f.signal_array, sig) and np.array_equal(f.controls, ctrl), name
+    if array == "controls":  # set_state leaves the controls alone, so it still works
+        f.set_state(position=[[0.0, 500.0, 0.0]] * 4)
+        assert np.all(f.observations[:, 1] == 500.0)
+    make_read_only(f).flags.writeable = True  # type: ignore[operator]
+    f.step()
+    assert f.steps == 6
+
+
+def test_a_read_only_controls_argument_is_read() -> None:
+    f = pfc.Fleet(n=4)
+    c = np.full((4, 5), 0.5, np.float32)
+    c.flags.writeable = False
+    f.step(c)
+    assert np.all(f.controls == 0.5) and f.steps == 1
+    view = f.controls.view()
+    view.flags.writeable = False
+    f.step(view)  # a read-only view of the Fleet's own array
+    assert np.all(f.controls == 0.5) and f.steps == 2
+
+
+def test_a_controls_array_reinterpreted_in_place_is_refused() -> None:
+    f = pfc.Fleet(n=4)
+    c = f.controls
+    c.dtype = np.float16  # the same 80 bytes as float16 (4, 10): reading it as float32 overran
+    with pytest.raises(pfc.ArgumentError, match=r"^controls: the Fleet's controls array was changed in place \(now float16 \(4, 10\)\)"):
+        f.step()
+    with pytest.raises(pfc.ArgumentError, match="^controls: .* changed in place"):
+        f.snapshot()
+    c.dtype = np.float32
+    c.shape = (20,)
+    with pytest.raises(pfc.ArgumentError, match=r"\(now float32 \(20,\)\); it must stay a C-contiguous float32 array of shape \(4, 5\)"):
+        f.trim()
+    assert f.steps == 0
+    c.shape = (4, 5)
+    f.step()
+    assert f.steps == 1
+
+
+# 13. The gym environment's action --------------------------------------------------------------
+
+
+def test_gym_action_of_the_wrong_shape_is_refused_by_name() -> None:
+    pytest.importorskip("gymnasium")
+    import pfc.gym
+
+    env = pfc.gym.FixedWingEnv()
+    env.reset(seed=0)
+    t = env.sim.time
+    for action, got in [
+        (range(10**12), "a range of length 1000000000000"),
+        ([0.0, 0.0, 0.0], "a list of length 3"),
+        (np.zeros((2, 2)), "shape (2, 2)"),
+    ]:
+        with pytest.raises(pfc.ArgumentError) as e:
+            env.step(action)  # type: ignore[arg-type]
+        assert str(e.value) == (
+            f"action: expected 4 floats (pitch, roll, yaw, throttle in [-1, 1]), got {got}"
+        )
+        assert e.value.argument == "action"
+    assert env.sim.time == t
