@@ -6,7 +6,7 @@ name says otherwise; signal units are in ``SIGNAL_UNITS``.
 """
 
 import os
-from collections.abc import Callable, Mapping, Sequence
+from collections.abc import Callable, Iterable, Mapping, Sequence
 from typing import Any, ClassVar, Final, Protocol, Union, final
 
 import numpy as np
@@ -200,7 +200,7 @@ class Sim(_Simulation):
         *,
         hull: float | None = None,
         destroyed: bool | None = None,
-        failed_engines: Sequence[int] | None = None,
+        failed_engines: Iterable[int] | None = None,
         aircraft: int = 0,
     ) -> None: ...
     def get_health(self, aircraft: int = 0) -> Health: ...

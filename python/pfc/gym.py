@@ -83,7 +83,8 @@ def _action(action: Any) -> np.ndarray:
             pass
     if a is None or a.shape != (4,):
         shape = a.shape if a is not None else getattr(action, "shape", None)
-        got = f"shape {shape}" if shape is not None else f"a {type(action).__name__} of length {claimed}"
+        kind = type(action).__name__
+        got = f"shape {shape}" if shape is not None else f"a {kind} of length {claimed}"
         e = pfc.ArgumentError(
             f"action: expected 4 floats (pitch, roll, yaw, throttle in [-1, 1]), got {got}"
         )

@@ -95,7 +95,8 @@ BAD_ARGUMENTS = [
     (["fly", "--seconds", "1e9"], "argument --seconds: must be a number of seconds in (0, 86400]"),
     (["fly", "--seconds", "soon"], "argument --seconds: expected a number, got 'soon'"),
     (["fly", "--seed", "-1"], "argument --seed: must be an integer in [0, 2**64), got -1"),
-    (["fly", "--seed", str(2**64)], f"argument --seed: must be an integer in [0, 2**64), got {2**64}"),
+    (["fly", "--seed", str(2**64)],
+     f"argument --seed: must be an integer in [0, 2**64), got {2**64}"),
     (["fly", "--seed", "1.5"], "argument --seed: expected an integer, got '1.5'"),
     (["fly", "--wind", "5"], "argument --wind: expects SPEED,FROM_DEG (m/s and compass degrees"),
     (["fly", "--wind", "nan,270"], "argument --wind: must be finite, got 'nan'"),
@@ -133,7 +134,9 @@ BAD_ARGUMENTS = [
 ]  # fmt: skip
 
 
-@pytest.mark.parametrize(("argv", "message"), BAD_ARGUMENTS, ids=lambda v: " ".join(v) if isinstance(v, list) else "")
+@pytest.mark.parametrize(
+    ("argv", "message"), BAD_ARGUMENTS, ids=[" ".join(a) for a, _ in BAD_ARGUMENTS]
+)
 def test_every_bad_argument_gets_one_line_and_exit_code_2_before_anything_runs(
     argv: list[str], message: str, tmp_path: Path, capsys: pytest.CaptureFixture[str],
     monkeypatch: pytest.MonkeyPatch,
@@ -141,6 +144,7 @@ def test_every_bad_argument_gets_one_line_and_exit_code_2_before_anything_runs(
     monkeypatch.chdir(tmp_path)
     argv = [a.replace("{tmp}", str(tmp_path)) for a in argv]
     message = message.replace("{tmp}", str(tmp_path))
+    code: object
     try:
         code = pfc.cli.main(argv)
     except SystemExit as e:  # argparse's exit
@@ -168,7 +172,7 @@ def test_ctrl_c_stops_pfc_fly_with_one_line_and_exit_code_130(tmp_path: Path) ->
     proc = subprocess.Popen(
         [*cmd, "fly", "--seconds", "86400", "--no-plot", "--no-progress"],
         cwd=tmp_path, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
-        env=dict(os.environ, MPLBACKEND="Agg"),
+        env=dict(os.environ, MPLBACKEND="Agg", PYTHONUNBUFFERED="1"),
     )  # fmt: skip
     assert proc.stdout is not None
     proc.stdout.readline()  # the table's header: the flight has started

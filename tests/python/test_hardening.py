@@ -18,6 +18,7 @@ import subprocess
 import sys
 import textwrap
 import types
+from typing import Callable
 
 import numpy as np
 import pytest
@@ -378,7 +379,7 @@ def test_bounded_conversions_still_accept_ordinary_values() -> None:
     sim.set_health(failed_engines=(e for e in [1]))
     assert sim.get_health()["failed_engines"] == [1]
     with pytest.raises(pfc.ArgumentError, match=r"^failed_engines\[0\]: expected an integer") as e:
-        sim.set_health(failed_engines=[1.5])
+        sim.set_health(failed_engines=[1.5])  # type: ignore[list-item]
     assert e.value.argument == "failed_engines[0]"
     # A strided view of angles is read element by element (it raised numpy's TypeError).
     cl, _, _ = pfc.surface_coefficients("trainer", 0, np.arange(0.0, 10.0)[::2])
@@ -397,7 +398,8 @@ def test_fleet_snapshot_refuses_non_finite_controls_and_saves_finite_ones_exactl
         f.snapshot()
     f.controls[0, 0] = 0.0
     f.controls[2, 3] = np.inf
-    with pytest.raises(pfc.SnapshotError, match=r"aircraft 2's throttle \(controls\[2, 3\]\) is inf"):
+    inf_throttle = r"aircraft 2's throttle \(controls\[2, 3\]\) is inf"
+    with pytest.raises(pfc.SnapshotError, match=inf_throttle):
         f.snapshot()
     f.controls[2, 3] = 0.7
     saved = f.controls.copy()
@@ -418,7 +420,7 @@ def test_no_non_finite_control_enters_a_sim_and_snapshots_save_them_exactly() ->
     for bad in (np.nan, np.inf, -np.inf, BIG):
         for name in ("pitch", "roll", "yaw", "throttle", "flaps"):
             with pytest.raises(pfc.ArgumentError, match=f"^{name}: ") as e:
-                sim.set_controls(**{name: bad})
+                sim.set_controls(**{name: bad})  # type: ignore[arg-type]
             assert e.value.argument == name
     assert sim.controls == before
     # The other ways controls change: a trim and the pilot set finite values.
@@ -426,7 +428,7 @@ def test_no_non_finite_control_enters_a_sim_and_snapshots_save_them_exactly() ->
     for _ in range(50):
         c = pilot.fly(sim)
         sim.step()
-        assert all(np.isfinite(v) for v in c.values())
+        assert np.all(np.isfinite(np.array(list(c.values()), dtype=float)))
     sim.set_controls(pitch=0.123456789, roll=-0.3, yaw=0.05, throttle=0.987654321, flaps=0.5)
     saved = sim.controls
     snap = sim.snapshot()
@@ -532,7 +534,7 @@ print(json.dumps({
 BUSY = "is busy: it was called while one of its own calls runs"
 
 
-def sim_calls(sim: pfc.Sim, snap: pfc.Snapshot) -> dict[str, object]:
+def sim_calls(sim: pfc.Sim, snap: pfc.Snapshot) -> dict[str, Callable[[], object]]:
     """One call of every public attribute of a Sim (and of Pilot.fly on it)."""
     return {
         "add_aircraft": lambda: sim.add_aircraft(),
@@ -706,7 +708,7 @@ def test_every_call_from_another_thread_during_a_step_raises_busy_error(kind: st
 # 12. The Fleet's own arrays, made read-only or reinterpreted in place ---------------------------
 
 
-def fleet_calls(f: pfc.Fleet, snap: pfc.Snapshot) -> dict[str, object]:
+def fleet_calls(f: pfc.Fleet, snap: pfc.Snapshot) -> dict[str, Callable[[], object]]:
     return {
         "step": lambda: f.step(),
         "step(controls)": lambda: f.step(np.zeros((4, 5), np.float32)),
@@ -739,7 +741,7 @@ def test_a_read_only_fleet_array_is_refused_by_name_and_nothing_changes(
     calls = fleet_calls(f, snap)
     for name in callers or list(calls):
         with pytest.raises(pfc.ArgumentError, match=f"^{array}: the Fleet cannot write") as e:
-            calls[name]()  # type: ignore[operator]
+            calls[name]()
         assert e.value.argument == array, name
         assert f.steps == 5 and np.array_equal(f.observations, obs), name
         assert np.array_equal(f.signal_array, sig) and np.array_equal(f.controls, ctrl), name
@@ -766,14 +768,17 @@ def test_a_read_only_controls_argument_is_read() -> None:
 def test_a_controls_array_reinterpreted_in_place_is_refused() -> None:
     f = pfc.Fleet(n=4)
     c = f.controls
-    c.dtype = np.float16  # the same 80 bytes as float16 (4, 10): reading it as float32 overran
-    with pytest.raises(pfc.ArgumentError, match=r"^controls: the Fleet's controls array was changed in place \(now float16 \(4, 10\)\)"):
+    # The same 80 bytes as float16 (4, 10): reading them as 40 float32 overran the buffer.
+    c.dtype = np.float16  # type: ignore[misc,assignment]
+    changed = r"^controls: the Fleet's controls array was changed in place \(now float16 \(4, 10\)"
+    with pytest.raises(pfc.ArgumentError, match=changed):
         f.step()
     with pytest.raises(pfc.ArgumentError, match="^controls: .* changed in place"):
         f.snapshot()
-    c.dtype = np.float32
+    c.dtype = np.float32  # type: ignore[misc,assignment]
     c.shape = (20,)
-    with pytest.raises(pfc.ArgumentError, match=r"\(now float32 \(20,\)\); it must stay a C-contiguous float32 array of shape \(4, 5\)"):
+    must_stay = r"\(now float32 \(20,\)\); it must stay a C-contiguous float32 array of shape"
+    with pytest.raises(pfc.ArgumentError, match=must_stay):
         f.trim()
     assert f.steps == 0
     c.shape = (4, 5)
