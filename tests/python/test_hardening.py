@@ -344,6 +344,13 @@ CRASHES = {
         ["ShapeError", "position",
          "position: expected 3 floats (shape (3,)), got a range of length 1000000000000"],
     ),
+    "an argument whose shape claims 10**12 dimensions": (
+        "class Fake:\n"
+        "    dtype = 'float64'\n"
+        "    shape = range(10**12)\n"
+        "pfc.Sim().set_state(position=Fake())",
+        ["ArgumentError", "position", "position: expected 3 finite floats, got float64 ()"],
+    ),
     "Fleet.reset(range(10**12))": (
         f"pfc.Fleet(n=4).reset({HUGE})",
         ["ArgumentError", "indices",

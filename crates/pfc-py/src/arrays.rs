@@ -286,10 +286,17 @@ pub(crate) fn shape_str(shape: &[usize]) -> String {
     }
 }
 
+/// Most dimensions of a numpy array (numpy's `NPY_MAXDIMS`, 64 since numpy 2).
+const MAX_DIMS: usize = 64;
+
 /// `float64 (1024, 4)` for an array, the type name otherwise.
 pub(crate) fn describe(obj: &Bound<'_, PyAny>) -> String {
     if let (Ok(dtype), Ok(shape)) = (obj.getattr("dtype"), obj.getattr("shape")) {
-        let shape: Vec<usize> = shape.extract().unwrap_or_default();
+        // A numpy shape has at most 64 dimensions; anything claiming more is not read.
+        let shape: Vec<usize> = match shape.len() {
+            Ok(dims) if dims <= MAX_DIMS => shape.extract().unwrap_or_default(),
+            _ => Vec::new(),
+        };
         return format!("{dtype} {}", shape_str(&shape));
     }
     if let Ok(n) = obj.len() {
