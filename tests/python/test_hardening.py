@@ -339,6 +339,16 @@ CRASHES = {
          "wind: the wind callable must return 3 finite floats (m/s, world frame), got a range "
          "of length 1000000000000"],
     ),
+    "a wind sequence that claims 3 items and never ends": (
+        "import collections.abc\n"
+        "class Endless(collections.abc.Sequence):\n"
+        "    def __len__(self): return 3\n"
+        "    def __getitem__(self, i): return 1.0  # never IndexError: iteration never ends\n"
+        "pfc.Sim(wind=Endless())",
+        ["WindError", None,
+         "wind: expected None, 3 floats (m/s, world frame), a callable (position, time) -> "
+         "vector or an object with a wind(position, time) method, got a Endless of length 3"],
+    ),
     "Sim.set_state(position=range(10**12))": (
         f"pfc.Sim().set_state(position={HUGE})",
         ["ShapeError", "position",

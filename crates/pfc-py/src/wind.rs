@@ -16,6 +16,7 @@ use numpy::PyArray1;
 use pfc_core::math::{Real, Vec3};
 use pfc_core::wind::{ConstantWind, WeatherSource};
 use pyo3::prelude::*;
+use pyo3::types::PySequence;
 
 use crate::error::{Error, Result};
 
@@ -56,18 +57,22 @@ fn vec3_of(obj: &Bound<'_, PyAny>) -> std::result::Result<Vec3, String> {
     if crate::arrays::claimed_len(obj) != Some(3) {
         return Err(describe(obj));
     }
-    let v: Vec<f64> = match obj.extract::<Vec<f64>>() {
-        Ok(v) => v,
-        Err(_) => {
-            let np_list = obj
-                .call_method0("tolist")
-                .ok()
-                .and_then(|l| l.extract::<Vec<f64>>().ok());
-            match np_list {
-                Some(v) => v,
-                None => return Err(describe(obj)),
-            }
+    let v: Vec<f64> = if obj.cast::<PySequence>().is_ok() {
+        // Item by item, at most one past 3: a sequence whose iteration does not end where its
+        // length says stops here as well.
+        let mut v = Vec::with_capacity(3);
+        for item in obj.try_iter().map_err(|_| describe(obj))?.take(4) {
+            v.push(
+                item.and_then(|i| i.extract::<f64>())
+                    .map_err(|_| describe(obj))?,
+            );
         }
+        v
+    } else {
+        // A numpy array (of 3 values, checked above) or scalar.
+        obj.call_method0("tolist")
+            .and_then(|l| l.extract::<Vec<f64>>())
+            .map_err(|_| describe(obj))?
     };
     if v.len() != 3 {
         return Err(describe(obj));
