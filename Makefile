@@ -13,7 +13,7 @@ PY_TARGET := $(CURDIR)/target/py
 export CARGO_TERM_COLOR := never
 
 .PHONY: demo test lint check-imports fmt-check clippy doc test-rust test-determinism test-nostd test-python \
-	venv install-cli install-dev bench bench-python pictures clean
+	venv install-cli install-dev bench bench-python pictures soak clean
 
 ## demo: set everything up and fly the default aircraft (the trainer): takeoff, climb, 180° turn.
 demo: install-cli
@@ -85,6 +85,14 @@ pictures: install-cli
 bench:
 	$(CARGO) bench --bench core_bench -- --warm-up-time 1 --measurement-time 3
 	$(CARGO) bench --bench rapier_bench -- --warm-up-time 1 --measurement-time 3
+
+## soak: a Fleet of 4096 trainers for 10⁷ aircraft-steps with faults injected between steps
+## (teleports, NaN and 1e30 velocities and spins, resets, snapshot/restore, engine failures in a
+## companion Sim); fails on any non-finite output, a fault not refused cleanly, or RSS growth past
+## its bound (scripts/soak.py). Not part of make test: about 65 s on the 2-core machine under load
+## (tests/python/test_soak.py runs the same code for 10⁵ aircraft-steps). Figures: docs/reliability.md.
+soak: install-dev
+	$(VPY) scripts/soak.py --aircraft 4096 --aircraft-steps 1e7
 
 ## bench-python: pfc against JSBSim, side by side, in its own virtual environment.
 bench-python:
