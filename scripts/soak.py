@@ -131,7 +131,11 @@ class Result:
 
     @property
     def ok(self) -> bool:
-        return not self.failures and self.non_finite == 0 and self.rss_growth <= rss_limit(self.aircraft)
+        return (
+            not self.failures
+            and self.non_finite == 0
+            and self.rss_growth <= rss_limit(self.aircraft)
+        )
 
     def report(self) -> str:
         mib = lambda b: f"{b / 2**20:.1f} MiB"  # noqa: E731
@@ -161,7 +165,9 @@ class Soak:
         presets = ("trainer", "twin", "glider")
         self.sim = pfc.Sim(presets[0], seed=seed)
         for k in range(1, SIM_AIRCRAFT):
-            self.sim.add_aircraft(presets[k % 3], position=(60.0 * k, 1000.0, 0.0), velocity=(0.0, 0.0, -50.0))
+            self.sim.add_aircraft(
+                presets[k % 3], position=(60.0 * k, 1000.0, 0.0), velocity=(0.0, 0.0, -50.0)
+            )
         self.sim.trim(airspeed=50.0, altitude=1000.0)
         self.snap: tuple[pfc.Snapshot, np.ndarray, float, int] | None = None
         self.sim_snap: pfc.Snapshot | None = None
@@ -184,7 +190,11 @@ class Soak:
 
     def refused(self, what: str, argument: str, call: Callable[[], object]) -> None:
         """``call`` must raise ArgumentError naming ``argument`` and change nothing."""
-        before = (self.fleet.observations.tobytes(), self.fleet.controls.tobytes(), self.fleet.steps)
+        before = (
+            self.fleet.observations.tobytes(),
+            self.fleet.controls.tobytes(),
+            self.fleet.steps,
+        )
         try:
             call()
         except pfc.ArgumentError as e:
@@ -234,7 +244,9 @@ class Soak:
             name = "velocity" if kind == "nan_velocity" else "angular_velocity"
             rows = self.vectors(k, 0.0, 2.0)
             rows[rng.integers(k), rng.integers(3)] = np.nan
-            self.refused(f"set_state({name}=NaN)", name, lambda: f.set_state(**{name: rows}, indices=idx))
+            self.refused(
+                f"set_state({name}=NaN)", name, lambda: f.set_state(**{name: rows}, indices=idx)
+            )
             before = sim.get_state(j)
             try:
                 sim.set_state(**{name: (np.nan, 0.0, 0.0)}, aircraft=j)
@@ -322,7 +334,12 @@ class Soak:
         return r
 
 
-def run(aircraft: int = 4096, aircraft_steps: float = 1e7, seed: int = 0, log: Callable[[str], None] = print) -> Result:
+def run(
+    aircraft: int = 4096,
+    aircraft_steps: float = 1e7,
+    seed: int = 0,
+    log: Callable[[str], None] = print,
+) -> Result:
     """Fly ``aircraft`` aircraft for about ``aircraft_steps`` aircraft-steps (rounded up to whole
     steps of the Fleet) with faults; the result holds the figures and any failure."""
     if aircraft < 1 or aircraft_steps < 1:
@@ -332,15 +349,28 @@ def run(aircraft: int = 4096, aircraft_steps: float = 1e7, seed: int = 0, log: C
 
 
 def main(argv: list[str] | None = None) -> int:
-    p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0], formatter_class=argparse.RawDescriptionHelpFormatter)
-    p.add_argument("--aircraft", type=int, default=4096, help="aircraft in the Fleet (default 4096)")
-    p.add_argument("--aircraft-steps", type=float, default=1e7, help="aircraft-steps to fly, e.g. 1e7 (default)")
-    p.add_argument("--seed", type=int, default=0, help="seed of the Fleet, the Sim and the faults (default 0)")
+    p = argparse.ArgumentParser(
+        description=__doc__.split("\n\n")[0], formatter_class=argparse.RawDescriptionHelpFormatter
+    )
+    p.add_argument(
+        "--aircraft", type=int, default=4096, help="aircraft in the Fleet (default 4096)"
+    )
+    p.add_argument(
+        "--aircraft-steps",
+        type=float,
+        default=1e7,
+        help="aircraft-steps to fly, e.g. 1e7 (default)",
+    )
+    p.add_argument(
+        "--seed", type=int, default=0, help="seed of the Fleet, the Sim and the faults (default 0)"
+    )
     args = p.parse_args(argv)
     if args.aircraft < 1 or args.aircraft_steps < 1:
         p.error("--aircraft and --aircraft-steps must be >= 1")
-    print(f"pfc soak: {args.aircraft} trainers in a Fleet, {SIM_AIRCRAFT} aircraft in a Sim, seed {args.seed}, "
-          f"{args.aircraft_steps:.0f} aircraft-steps (pfc {pfc.__version__}, {os.cpu_count()} cores)")
+    print(
+        f"pfc soak: {args.aircraft} trainers in a Fleet, {SIM_AIRCRAFT} aircraft in a Sim, seed {args.seed}, "
+        f"{args.aircraft_steps:.0f} aircraft-steps (pfc {pfc.__version__}, {os.cpu_count()} cores)"
+    )
     result = run(args.aircraft, args.aircraft_steps, args.seed)
     print(result.report())
     return 0 if result.ok else 1

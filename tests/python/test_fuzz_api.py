@@ -19,11 +19,11 @@ Rust panic caught at the boundary, so the boundary held, but it is a bug all the
 
 Inputs that could kill the interpreter (self-containing and deeply nested containers, sequences
 claiming 10**12 items, an endless file) and calls that must stop on Ctrl-C run in child processes,
-one per case, so that a crash fails that case only. The children run a few at a time while the
-in-process properties run.
+one per case, so that a crash fails that case only. The children run two at a time while the
+in-process properties run; one that passes takes about 0.15 s of CPU time.
 
 The examples are derandomized (the same inputs on every run, no example database) and bounded
-(``max_examples``) so the file runs in well under a minute on the 2-core development machine.
+(``max_examples``) so that the file stays well under a minute of CPU time.
 """
 
 from __future__ import annotations
@@ -44,20 +44,25 @@ import sys
 import tempfile
 import textwrap
 import threading
+import time
 import types
 import warnings
 from decimal import Decimal
 from fractions import Fraction
 from pathlib import Path
+from typing import Any, Callable, Iterator
 
 import numpy as np
 import pytest
-from hypothesis import HealthCheck, given, note, settings
+from hypothesis import HealthCheck, example, given, note, settings
 from hypothesis import strategies as st
 from hypothesis.extra.numpy import array_shapes
 
 import pfc
 from conftest import REPO
+
+#: The ``draw`` argument of a ``st.composite`` strategy, or ``DataObject.draw``.
+Draw = Callable[..., Any]
 
 
 class Boom(Exception):
@@ -71,8 +76,10 @@ class Boom(Exception):
 #: What a call may raise (``pfc.InternalError`` is excluded separately: a caught panic is a bug).
 ALLOWED = (pfc.PfcError, TypeError, OverflowError, Boom)
 
-#: Examples per property. Each example builds a Sim or a Fleet of a few aircraft and makes up to
-#: CALLS calls on it, a few milliseconds; the file's in-process part takes about 30 s in all.
+#: Examples per property (FEW: a third of them, for the properties that cost more per example).
+#: An example builds a Sim or a Fleet of a few aircraft and makes up to CALLS calls on it, a few
+#: milliseconds: on the 2-core development machine the in-process properties take about 15 s of
+#: CPU time in all.
 EXAMPLES = 300
 CALLS = 8
 
@@ -99,7 +106,12 @@ FEW = settings(FUZZ, max_examples=EXAMPLES // 3)
 def fingerprint(x: object) -> bytes:
     """Bytes that are equal exactly when ``x`` is bit for bit the same (NaN payloads included)."""
     if isinstance(x, np.ndarray):
-        return b"a" + str(x.dtype).encode() + repr(x.shape).encode() + np.ascontiguousarray(x).tobytes()
+        return (
+            b"a"
+            + str(x.dtype).encode()
+            + repr(x.shape).encode()
+            + np.ascontiguousarray(x).tobytes()
+        )
     if isinstance(x, float):
         return b"f" + struct.pack("<d", x)
     if isinstance(x, dict):
@@ -141,7 +153,11 @@ def non_finite(x: object, where: str = "") -> list[str]:
         if x.dtype.kind not in "fc":
             return []
         bad = ~np.isfinite(x)
-        return [f"{where}{list(ix)} = {x[ix]}" for ix in zip(*np.nonzero(bad))][:5] if bad.any() else []
+        return (
+            [f"{where}{list(ix)} = {x[ix]}" for ix in zip(*np.nonzero(bad))][:5]
+            if bad.any()
+            else []
+        )
     if isinstance(x, dict):
         return [p for k, v in x.items() for p in non_finite(v, f"{where}[{k!r}]")]
     if isinstance(x, (list, tuple)):
@@ -175,7 +191,7 @@ def is_allowed(e: BaseException) -> bool:
     return isinstance(e, ALLOWED) and not isinstance(e, pfc.InternalError)
 
 
-def checked(obj: object, call, what: str = "the call"):  # type: ignore[no-untyped-def]
+def checked(obj: object, call: Callable[[], Any], what: str = "the call") -> tuple[bool, Any]:
     """Make ``call()`` and check the property on ``obj``; returns (raised, result)."""
     before = capture(obj)
     try:
@@ -190,7 +206,9 @@ def checked(obj: object, call, what: str = "the call"):  # type: ignore[no-untyp
             raise AssertionError(
                 f"{what} raised {type(e).__module__}.{type(e).__qualname__}: {e}"
             ) from e
-        assert capture(obj) == before, f"{what} raised {type(e).__name__} ({e}) but changed the state"
+        assert (
+            capture(obj) == before
+        ), f"{what} raised {type(e).__name__} ({e}) but changed the state"
         return True, None
     problems = outputs_problems(obj) + non_finite(result, "result")
     assert not problems, f"{what} returned, leaving non-finite outputs: {problems[:5]}"
@@ -205,13 +223,57 @@ NAN, INF = float("nan"), float("inf")
 F32_MAX = float(np.finfo(np.float32).max)
 
 SPECIAL_FLOATS = (
-    0.0, -0.0, 5e-324, -5e-324, 1e-45, 1e-40, 1.1754943e-38, 1e-300, 0.5, 1.0, -1.0, 1e6, 1e30,
-    -1e30, 3.4e38, F32_MAX, 3.4028236e38, -3.5e38, 1e39, 1e300, sys.float_info.max, NAN, -NAN,
-    INF, -INF,
+    0.0,
+    -0.0,
+    5e-324,
+    -5e-324,
+    1e-45,
+    1e-40,
+    1.1754943e-38,
+    1e-300,
+    0.5,
+    1.0,
+    -1.0,
+    1e6,
+    1e30,
+    -1e30,
+    3.4e38,
+    F32_MAX,
+    3.4028236e38,
+    -3.5e38,
+    1e39,
+    1e300,
+    sys.float_info.max,
+    NAN,
+    -NAN,
+    INF,
+    -INF,
 )
 SPECIAL_INTS = (
-    0, 1, -1, 2, 3, 31, 32, 33, 2**31 - 1, 2**31, -(2**31) - 1, 2**32, 2**53 + 1, 2**63 - 1,
-    2**63, -(2**63), -(2**63) - 1, 2**64 - 1, 2**64, 2**127, -(2**127), 2**128, 10**30, 2**1000,
+    0,
+    1,
+    -1,
+    2,
+    3,
+    31,
+    32,
+    33,
+    2**31 - 1,
+    2**31,
+    -(2**31) - 1,
+    2**32,
+    2**53 + 1,
+    2**63 - 1,
+    2**63,
+    -(2**63),
+    -(2**63) - 1,
+    2**64 - 1,
+    2**64,
+    2**127,
+    -(2**127),
+    2**128,
+    10**30,
+    2**1000,
 )
 
 
@@ -253,7 +315,7 @@ class Raises:
     def __len__(self) -> int:
         raise Boom("__len__")
 
-    def __iter__(self):  # type: ignore[no-untyped-def]
+    def __iter__(self) -> Iterator[float]:
         raise Boom("__iter__")
 
     def __getitem__(self, i: object) -> float:
@@ -302,16 +364,65 @@ def _readonly(a: np.ndarray) -> np.ndarray:
 
 WEIRD = st.sampled_from(
     [
-        None, True, False, "", "1", "1.0", "nan", "trainer", b"1", bytearray(b"1"), 1j,
-        complex(NAN, NAN), [], (), {}, set(), frozenset(), object(), Ellipsis, slice(None),
-        range(3), Decimal("NaN"), Decimal("1e400"), Decimal("0.5"), Fraction(1, 3), Raises(),
-        FloatLike(NAN), FloatLike(1e39), FloatLike(0.5), IndexLike(2**70), IndexLike(-1),
-        IndexLike(1), FloatSub(NAN), FloatSub(0.25), IntSub(2**64), IntSub(1),
-        np.float32(NAN), np.float16(65504), np.float64(1e39), np.float64(0.5), np.int64(-1),
-        np.int64(1), np.uint64(2**64 - 1), np.int8(-128), np.bool_(True), np.complex64(1j),
-        np.str_("x"), np.array(1.5), np.array([]), np.array(NAN), np.datetime64("NaT"),
-        _readonly(np.zeros(3)), LyingLength(3, [1.0]), LyingLength(-1, []), LyingLength(2**70, []),
-        {"x": 1.0}, [None, None, None], [1.0, "2", 3.0], [[1.0, 2.0], [3.0]],
+        None,
+        True,
+        False,
+        "",
+        "1",
+        "1.0",
+        "nan",
+        "trainer",
+        b"1",
+        bytearray(b"1"),
+        1j,
+        complex(NAN, NAN),
+        [],
+        (),
+        {},
+        set(),
+        frozenset(),
+        object(),
+        Ellipsis,
+        slice(None),
+        range(3),
+        Decimal("NaN"),
+        Decimal("1e400"),
+        Decimal("0.5"),
+        Fraction(1, 3),
+        Raises(),
+        FloatLike(NAN),
+        FloatLike(1e39),
+        FloatLike(0.5),
+        IndexLike(2**70),
+        IndexLike(-1),
+        IndexLike(1),
+        FloatSub(NAN),
+        FloatSub(0.25),
+        IntSub(2**64),
+        IntSub(1),
+        np.float32(NAN),
+        np.float16(65504),
+        np.float64(1e39),
+        np.float64(0.5),
+        np.int64(-1),
+        np.int64(1),
+        np.uint64(2**64 - 1),
+        np.int8(-128),
+        np.bool_(True),
+        np.complex64(1j),
+        np.str_("x"),
+        np.array(1.5),
+        np.array([]),
+        np.array(NAN),
+        np.datetime64("NaT"),
+        _readonly(np.zeros(3)),
+        LyingLength(3, [1.0]),
+        LyingLength(-1, []),
+        LyingLength(2**70, []),
+        {"x": 1.0},
+        [None, None, None],
+        [1.0, "2", 3.0],
+        [[1.0, 2.0], [3.0]],
     ]
 )
 FLOATS = st.one_of(st.sampled_from(SPECIAL_FLOATS), st.floats())
@@ -325,8 +436,18 @@ def good_or_hostile(good: st.SearchStrategy) -> st.SearchStrategy:
 
 
 DTYPES = (
-    "float64", "float32", "float16", "int8", "int64", "uint64", "bool", "complex128", ">f8",
-    ">f4", "U8", "object",
+    "float64",
+    "float32",
+    "float16",
+    "int8",
+    "int64",
+    "uint64",
+    "bool",
+    "complex128",
+    ">f8",
+    ">f4",
+    "U8",
+    "object",
 )
 LAYOUTS = ("C", "F", "strided", "reversed", "readonly", "broadcast")
 
@@ -351,8 +472,16 @@ def make_array(values: list[float], shape: tuple[int, ...], dtype: str, layout: 
 
 
 @st.composite
-def hostile_arrays(draw, shapes=None, values=FLOATS):  # type: ignore[no-untyped-def]
-    shape = draw(shapes if shapes is not None else array_shapes(min_dims=0, max_dims=3, min_side=0, max_side=5))
+def hostile_arrays(
+    draw: Draw,
+    shapes: st.SearchStrategy[tuple[int, ...]] | None = None,
+    values: st.SearchStrategy[float] = FLOATS,
+) -> np.ndarray:
+    shape = draw(
+        shapes
+        if shapes is not None
+        else array_shapes(min_dims=0, max_dims=3, min_side=0, max_side=5)
+    )
     size = int(np.prod(shape))
     vals = draw(st.lists(values, min_size=size, max_size=size))
     dtype = draw(st.sampled_from(DTYPES))
@@ -378,7 +507,7 @@ def vectors(k: int, good_range: float) -> st.SearchStrategy:
 def runs_long(v: object, limit: int) -> bool:
     """True for a step count a call would accept and take long over (the Ctrl-C tests cover those)."""
     try:
-        i = operator.index(v)  # type: ignore[arg-type]
+        i = operator.index(v)  # type: ignore[call-overload]
     except Exception:  # noqa: BLE001 - anything that is not an index is a hostile value, kept
         return False
     return limit < i < 2**63
@@ -407,7 +536,7 @@ STEPS = step_counts(30)
 DEFINITIONS = {name: pfc.aircraft_definition(name) for name in pfc.PRESETS}
 
 
-def leaf_paths(x: object, path: tuple = ()) -> list[tuple]:  # type: ignore[type-arg]
+def leaf_paths(x: object, path: tuple[Any, ...] = ()) -> list[tuple[Any, ...]]:
     """Every key path into a definition dict, containers included."""
     out = [path] if path else []
     if isinstance(x, dict):
@@ -422,15 +551,25 @@ def leaf_paths(x: object, path: tuple = ()) -> list[tuple]:  # type: ignore[type
 FIELD_VALUES = st.one_of(
     SCALARS,
     st.floats(-1e3, 1e3),
-    st.sampled_from(["spec", "khan_nahon", "ball", "cuboid", "isa", "linear", "aileron", "flaps", "x"]),
+    st.sampled_from(
+        ["spec", "khan_nahon", "ball", "cuboid", "isa", "linear", "aileron", "flaps", "x"]
+    ),
     st.lists(FLOATS, max_size=4),
-    st.recursive(SCALARS, lambda c: st.lists(c, max_size=3) | st.dictionaries(st.text(max_size=3), c, max_size=3), max_leaves=6),
+    st.recursive(
+        SCALARS,
+        lambda c: st.lists(c, max_size=3) | st.dictionaries(st.text(max_size=3), c, max_size=3),
+        max_leaves=6,
+    ),
     hostile_arrays(),
 )
 
 
+#: Factors a definition's numbers are scaled by.
+SCALES = (0.0, -1.0, 1e-30, 1e-6, 0.01, 0.5, 2.0, 100.0, 1e6, 1e30)
+
+
 @st.composite
-def definitions(draw):  # type: ignore[no-untyped-def]
+def definitions(draw: Draw) -> dict[str, Any]:
     """A preset's definition dict with up to three fields broken (or merely changed)."""
     d = copy.deepcopy(DEFINITIONS[draw(st.sampled_from(pfc.PRESETS), label="preset")])
     for _ in range(draw(st.integers(0, 3))):
@@ -441,10 +580,28 @@ def definitions(draw):  # type: ignore[no-untyped-def]
         parent = d
         for k in path[:-1]:
             parent = parent[k]
-        key, op = path[-1], draw(st.sampled_from(["set", "set", "delete", "none", "unknown", "tuple", "array", "repeat"]))
+        key, op = path[-1], draw(
+            st.sampled_from(
+                [
+                    "set",
+                    "set",
+                    "scale",
+                    "scale",
+                    "delete",
+                    "none",
+                    "unknown",
+                    "tuple",
+                    "array",
+                    "repeat",
+                ]
+            )
+        )
         old = parent[key]
         if op == "set":
             parent[key] = draw(FIELD_VALUES)
+        elif op == "scale" and isinstance(old, (int, float)) and not isinstance(old, bool):
+            # Extreme but plausible: what validation lets through must still fly finite.
+            parent[key] = type(old)(old * draw(st.sampled_from(SCALES)))
         elif op == "delete":
             del parent[key]
         elif op == "none":
@@ -465,8 +622,22 @@ def definitions(draw):  # type: ignore[no-untyped-def]
 AIRCRAFT = st.one_of(
     st.sampled_from(pfc.PRESETS),
     st.sampled_from(
-        ["", "TRAINER", "cessna", "trainer ", "nope.toml", "/nonexistent/x.toml", "/", ".", "/dev/null",
-         "trainer\x00", "x" * 5000, Path("/nonexistent.toml"), Path("."), b"trainer"]
+        [
+            "",
+            "TRAINER",
+            "cessna",
+            "trainer ",
+            "nope.toml",
+            "/nonexistent/x.toml",
+            "/",
+            ".",
+            "/dev/null",
+            "trainer\x00",
+            "x" * 5000,
+            Path("/nonexistent.toml"),
+            Path("."),
+            b"trainer",
+        ]
     ),
     st.text(max_size=10),
     definitions(),
@@ -482,7 +653,7 @@ class Ref:
     """An argument made from the object under test when the call is made (a view of its arrays,
     one of its snapshots, ...); ``name`` is what hypothesis prints."""
 
-    def __init__(self, name: str, make) -> None:  # type: ignore[no-untyped-def]
+    def __init__(self, name: str, make: Callable[[Any, dict[str, Any]], Any]) -> None:
         self.name, self.make = name, make
 
     def __repr__(self) -> str:
@@ -492,7 +663,9 @@ class Ref:
 class Call:
     """``obj.name(*args, **kwargs)``, or ``getattr(obj, name)`` for a property (``args is None``)."""
 
-    def __init__(self, name: str, args: tuple | None = (), kwargs: dict | None = None) -> None:  # type: ignore[type-arg]
+    def __init__(
+        self, name: str, args: tuple[Any, ...] | None = (), kwargs: dict[str, Any] | None = None
+    ) -> None:
         self.name, self.args, self.kwargs = name, args, kwargs or {}
 
     def __repr__(self) -> str:
@@ -501,7 +674,7 @@ class Call:
         parts = [repr(a) for a in self.args] + [f"{k}={v!r}" for k, v in self.kwargs.items()]
         return f".{self.name}({', '.join(parts)})"
 
-    def run(self, obj, ctx):  # type: ignore[no-untyped-def]
+    def run(self, obj: Any, ctx: dict[str, Any]) -> Any:
         if self.args is None:
             return getattr(obj, self.name)
         res = lambda v: v.make(obj, ctx) if isinstance(v, Ref) else v  # noqa: E731
@@ -511,15 +684,17 @@ class Call:
 
 
 def kwargs_of(**params: st.SearchStrategy) -> st.SearchStrategy:
-    """Any subset of the given keyword arguments, sometimes with an unknown one."""
+    """Any subset of the given keyword arguments; one time in eight, an unknown one too."""
     optional = st.fixed_dictionaries({}, optional=params)
-    return st.one_of(optional, optional.map(lambda d: {**d, "bogus": 1}))
+    return st.one_of(*[optional] * 7, optional.map(lambda d: {**d, "bogus": 1}))
 
 
 INDEX = good_or_hostile(st.integers(-2, 3))
 
 
-def call(name: str, args: st.SearchStrategy = st.just(()), kwargs: st.SearchStrategy = st.just({})) -> st.SearchStrategy:
+def call(
+    name: str, args: st.SearchStrategy = st.just(()), kwargs: st.SearchStrategy = st.just({})
+) -> st.SearchStrategy:
     return st.builds(Call, st.just(name), args, kwargs)
 
 
@@ -528,17 +703,19 @@ def prop(*names: str) -> st.SearchStrategy:
 
 
 def snapshot_refs() -> st.SearchStrategy:
-    return st.one_of(
-        st.sampled_from(
-            [
-                Ref("<its own snapshot, taken at the start>", lambda o, c: c["start"]),
-                Ref("<its own snapshot, taken now>", lambda o, c: o.snapshot()),
-                Ref("<a snapshot of another Sim>", lambda o, c: c["other_sim"]),
-                Ref("<a snapshot of another Fleet>", lambda o, c: c["other_fleet"]),
-            ]
-        ),
-        WEIRD,
+    own = st.sampled_from(
+        [
+            Ref("<its own snapshot, taken at the start>", lambda o, c: c["start"]),
+            Ref("<its own snapshot, taken now>", lambda o, c: o.snapshot()),
+        ]
     )
+    foreign = st.sampled_from(
+        [
+            Ref("<a snapshot of another Sim>", lambda o, c: c["other_sim"]),
+            Ref("<a snapshot of another Fleet>", lambda o, c: c["other_fleet"]),
+        ]
+    )
+    return st.one_of(own, own, foreign, WEIRD)
 
 
 CONTROL = good_or_hostile(st.floats(-2.0, 2.0))
@@ -549,7 +726,14 @@ SIM_CALLS = st.one_of(
     call(
         "set_controls",
         st.just(()),
-        kwargs_of(pitch=CONTROL, roll=CONTROL, yaw=CONTROL, throttle=CONTROL, flaps=CONTROL, aircraft=INDEX),
+        kwargs_of(
+            pitch=CONTROL,
+            roll=CONTROL,
+            yaw=CONTROL,
+            throttle=CONTROL,
+            flaps=CONTROL,
+            aircraft=INDEX,
+        ),
     ),
     call("set_controls", st.tuples(CONTROL)),
     call(
@@ -558,7 +742,12 @@ SIM_CALLS = st.one_of(
         kwargs_of(
             hull=good_or_hostile(st.floats(-0.5, 1.5)),
             destroyed=good_or_hostile(st.booleans()),
-            failed_engines=st.one_of(st.lists(good_or_hostile(st.integers(0, 3)), max_size=4), hostile_arrays(), WEIRD),
+            failed_engines=st.one_of(
+                st.lists(st.integers(1, 2), max_size=2, unique=True),
+                st.lists(good_or_hostile(st.integers(0, 3)), max_size=4),
+                hostile_arrays(),
+                WEIRD,
+            ),
             aircraft=INDEX,
         ),
     ),
@@ -576,9 +765,18 @@ SIM_CALLS = st.one_of(
     call(
         "trim",
         st.just(()),
-        kwargs_of(airspeed=good_or_hostile(st.floats(0.0, 150.0)), altitude=good_or_hostile(st.floats(-10.0, 5000.0)), aircraft=INDEX),
+        kwargs_of(
+            airspeed=good_or_hostile(st.floats(0.0, 150.0)),
+            altitude=good_or_hostile(st.floats(-10.0, 5000.0)),
+            aircraft=INDEX,
+        ),
     ),
-    call("trim", st.tuples(good_or_hostile(st.floats(20.0, 80.0)), good_or_hostile(st.floats(100.0, 2000.0)))),
+    call(
+        "trim",
+        st.tuples(
+            good_or_hostile(st.floats(20.0, 80.0)), good_or_hostile(st.floats(100.0, 2000.0))
+        ),
+    ),
     call("reset", st.just(()), kwargs_of(seed=good_or_hostile(st.integers(0, 2**64 - 1)))),
     call("reset", st.tuples(SCALARS)),
     call("snapshot"),
@@ -586,28 +784,69 @@ SIM_CALLS = st.one_of(
     call(
         "add_aircraft",
         st.tuples(AIRCRAFT),
-        kwargs_of(position=vectors(3, 1e4), velocity=vectors(3, 1e3), attitude=vectors(4, 1.0), angular_velocity=vectors(3, 10.0)),
+        kwargs_of(
+            position=vectors(3, 1e4),
+            velocity=vectors(3, 1e3),
+            attitude=vectors(4, 1.0),
+            angular_velocity=vectors(3, 10.0),
+        ),
     ),
-    *[call(m, st.one_of(st.just(()), st.tuples(INDEX))) for m in ("get_controls", "get_health", "get_signals", "get_state", "get_surfaces", "definition")],
+    *[
+        call(m, st.one_of(st.just(()), st.tuples(INDEX)))
+        for m in (
+            "get_controls",
+            "get_health",
+            "get_signals",
+            "get_state",
+            "get_surfaces",
+            "definition",
+        )
+    ],
     call("debug_lines", st.one_of(st.just(()), st.tuples(INDEX), st.just((None,)))),
-    prop("signals", "state", "surfaces", "controls", "time", "steps", "dt", "seed", "ccd", "aircraft_count", "signal_units"),
+    prop(
+        "signals",
+        "state",
+        "surfaces",
+        "controls",
+        "time",
+        "steps",
+        "dt",
+        "seed",
+        "ccd",
+        "aircraft_count",
+        "signal_units",
+    ),
 )
 
 
-def sim_setup(draw) -> pfc.Sim:  # type: ignore[no-untyped-def]
+def sim_setup(draw: Draw) -> pfc.Sim:
     preset = draw(st.sampled_from(pfc.PRESETS), label="preset")
     wind = draw(st.one_of(st.none(), st.tuples(*[st.floats(-20.0, 20.0)] * 3)), label="wind")
-    sim = pfc.Sim(preset, seed=draw(st.integers(0, 5), label="seed"), wind=wind, ccd=draw(st.booleans(), label="ccd"))
+    sim = pfc.Sim(
+        preset,
+        seed=draw(st.integers(0, 5), label="seed"),
+        wind=wind,
+        ccd=draw(st.booleans(), label="ccd"),
+    )
     if draw(st.booleans(), label="trimmed"):
         with contextlib.suppress(pfc.TrimError):  # the glider has no engine to hold level flight
             sim.trim(airspeed=50.0, altitude=500.0)
     if draw(st.booleans(), label="second aircraft"):
-        sim.add_aircraft(draw(st.sampled_from(pfc.PRESETS)), position=(0.0, 300.0, 0.0), velocity=(0.0, 0.0, -40.0))
+        sim.add_aircraft(
+            draw(st.sampled_from(pfc.PRESETS)),
+            position=(0.0, 300.0, 0.0),
+            velocity=(0.0, 0.0, -40.0),
+        )
     return sim
 
 
-def context(obj: object) -> dict:  # type: ignore[type-arg]
-    return {"start": obj.snapshot(), "other_sim": pfc.Sim().snapshot(), "other_fleet": pfc.Fleet(n=2).snapshot()}  # type: ignore[attr-defined]
+def context(obj: Any) -> dict[str, Any]:
+    """The snapshots a `restore` call may be handed: its own, another Sim's, another Fleet's."""
+    return {
+        "start": obj.snapshot(),
+        "other_sim": pfc.Sim().snapshot(),
+        "other_fleet": pfc.Fleet(n=2).snapshot(),
+    }
 
 
 @FUZZ
@@ -630,7 +869,7 @@ def test_sim_calls(data: st.DataObject) -> None:
         ccd=good_or_hostile(st.booleans()),
     ),
 )
-def test_sim_constructor(aircraft: object, kwargs: dict) -> None:  # type: ignore[type-arg]
+def test_sim_constructor(aircraft: object, kwargs: dict[str, Any]) -> None:
     raised, sim = checked(None, lambda: pfc.Sim(aircraft, **kwargs), "pfc.Sim(...)")
     if not raised:
         assert outputs_problems(sim) == []
@@ -640,7 +879,10 @@ def test_sim_constructor(aircraft: object, kwargs: dict) -> None:  # type: ignor
 # A wind callable's value is read on the first step: a bad one raises WindError after the step
 # (the step completes in calm air, as docs/python.md says), so only finiteness is checked here.
 @FEW
-@given(value=st.one_of(vectors(3, 30.0), st.sampled_from([Raises(), FloatLike(NAN)])), method=st.booleans())
+@given(
+    value=st.one_of(vectors(3, 30.0), st.sampled_from([Raises(), FloatLike(NAN)])),
+    method=st.booleans(),
+)
 def test_sim_wind_callable(value: object, method: bool) -> None:
     def wind(position: np.ndarray, time: float) -> object:
         return value
@@ -660,7 +902,7 @@ def test_sim_wind_callable(value: object, method: bool) -> None:
 # ---------------------------------------------------------------------------------------------
 
 
-def own(name: str, make) -> Ref:  # type: ignore[no-untyped-def]
+def own(name: str, make: Callable[[Any], Any]) -> Ref:
     return Ref(f"<fleet.{name}>", lambda f, c: make(f))
 
 
@@ -678,8 +920,14 @@ ALIASES = [
     own("observations[:, 10:13]", lambda f: f.observations[:, 10:13]),
     own("signal_array[:, :5]", lambda f: f.signal_array[:, :5]),
     own("spawn_positions", lambda f: f.spawn_positions),
-    own("broadcast_to(controls[0], (N, 5))", lambda f: np.broadcast_to(f.controls[0], f.controls.shape)),
-    own("as_strided(controls, strides=(0, 4))", lambda f: np.lib.stride_tricks.as_strided(f.controls, strides=(0, 4))),
+    own(
+        "broadcast_to(controls[0], (N, 5))",
+        lambda f: np.broadcast_to(f.controls[0], f.controls.shape),
+    ),
+    own(
+        "as_strided(controls, strides=(0, 4))",
+        lambda f: np.lib.stride_tricks.as_strided(f.controls, strides=(0, 4)),
+    ),
     own("asfortranarray(controls)", lambda f: np.asfortranarray(f.controls)),
     own("controls.tolist()", lambda f: f.controls.tolist()),
     own("signals['airspeed']", lambda f: f.signals["airspeed"]),
@@ -688,13 +936,22 @@ ALIASES = [
 
 @functools.lru_cache(maxsize=None)  # building a strategy costs more than drawing from it
 def fleet_controls(n: int) -> st.SearchStrategy:
-    values = st.lists(good_or_hostile(st.floats(-2.0, 2.0)).filter(lambda v: isinstance(v, float)), min_size=5 * n, max_size=5 * n)
+    values = st.lists(
+        good_or_hostile(st.floats(-2.0, 2.0)).filter(lambda v: isinstance(v, float)),
+        min_size=5 * n,
+        max_size=5 * n,
+    )
     right = st.builds(lambda v: np.array(v, dtype=np.float32).reshape(n, 5), values)
     return st.one_of(
         st.none(),
         right,
-        st.builds(lambda v: np.array(v, dtype=np.float32).reshape(n, 5), st.lists(st.floats(-1.0, 1.0, width=32), min_size=5 * n, max_size=5 * n)),
-        hostile_arrays(st.sampled_from([(n, 5), (n, 4), (5, n), (5 * n,), (n, 5, 1), (0, 5), (n + 1, 5), ()])),
+        st.builds(
+            lambda v: np.array(v, dtype=np.float32).reshape(n, 5),
+            st.lists(st.floats(-1.0, 1.0, width=32), min_size=5 * n, max_size=5 * n),
+        ),
+        hostile_arrays(
+            st.sampled_from([(n, 5), (n, 4), (5, n), (5 * n,), (n, 5, 1), (0, 5), (n + 1, 5), ()])
+        ),
         st.sampled_from(ALIASES),
         WEIRD,
     )
@@ -709,7 +966,11 @@ def fleet_indices(n: int) -> st.SearchStrategy:
         ints,
         st.lists(st.booleans(), min_size=n, max_size=n).map(np.array),
         st.lists(st.booleans(), min_size=0, max_size=n + 2),
-        st.builds(lambda v, d: np.array(v).astype(d), st.lists(st.integers(0, n - 1), max_size=n), st.sampled_from(["int8", "uint8", "int64", "uint64", "float64", "object", "U4"])),
+        st.builds(
+            lambda v, d: np.array(v).astype(d),
+            st.lists(st.integers(0, n - 1), max_size=n),
+            st.sampled_from(["int8", "uint8", "int64", "uint64", "float64", "object", "U4"]),
+        ),
         hostile_arrays(values=st.integers(-1, n).map(float)),
         st.sampled_from(ALIASES),
         INTS,
@@ -731,22 +992,37 @@ def row_count(indices: object, n: int) -> int:
 
 
 @st.composite
-def fleet_set_state(draw, n: int) -> Call:  # type: ignore[no-untyped-def]
+def fleet_set_state(draw: Draw, n: int) -> Call:
     kwargs = {}
     indices = draw(fleet_indices(n)) if draw(st.booleans()) else None
     if indices is not None or draw(st.booleans()):
         kwargs["indices"] = indices
     k = row_count(indices, n)
-    for name, width, scale in (("position", 3, 1e4), ("velocity", 3, 1e3), ("attitude", 4, 1.0), ("angular_velocity", 3, 50.0)):
+    well_formed = draw(st.booleans(), label="well-formed rows")  # else any row argument may be bad
+    for name, width, scale in (
+        ("position", 3, 1e4),
+        ("velocity", 3, 1e3),
+        ("attitude", 4, 1.0),
+        ("angular_velocity", 3, 50.0),
+    ):
         if draw(st.booleans()):
-            rows = st.lists(st.floats(-scale, scale), min_size=k * width, max_size=k * width).map(lambda v, k=k, w=width: np.array(v).reshape(k, w))
+            rows = st.lists(st.floats(-scale, scale), min_size=k * width, max_size=k * width).map(
+                lambda v, k=k, w=width: np.array(v).reshape(k, w)
+            )
+            good = st.one_of(
+                rows, rows.map(lambda a: a.astype(np.float32)), rows.map(np.ndarray.tolist)
+            )
             kwargs[name] = draw(
-                st.one_of(
-                    rows,
-                    rows.map(lambda a: a.astype(np.float32)),
-                    rows.map(lambda a: a.tolist()),
-                    st.lists(FLOATS, min_size=k * width, max_size=k * width).map(lambda v, k=k, w=width: np.array(v).reshape(k, w)),
-                    hostile_arrays(st.sampled_from([(k, width), (k, width + 1), (width,), (k + 1, width), ()])),
+                good
+                if well_formed
+                else st.one_of(
+                    good,
+                    st.lists(FLOATS, min_size=k * width, max_size=k * width).map(
+                        lambda v, k=k, w=width: np.array(v).reshape(k, w)
+                    ),
+                    hostile_arrays(
+                        st.sampled_from([(k, width), (k, width + 1), (width,), (k + 1, width), ()])
+                    ),
                     st.sampled_from(ALIASES),
                     WEIRD,
                 )
@@ -760,15 +1036,42 @@ def fleet_calls(n: int) -> st.SearchStrategy:
         call("step", st.tuples(fleet_controls(n))),
         call("step", st.just(()), kwargs_of(controls=fleet_controls(n), n=STEPS)),
         call("step", st.tuples(st.none(), STEPS)),
-        call("trim", st.just(()), kwargs_of(airspeed=good_or_hostile(st.floats(0.0, 150.0)), altitude=good_or_hostile(st.floats(-10.0, 5000.0)))),
+        call(
+            "trim",
+            st.just(()),
+            kwargs_of(
+                airspeed=good_or_hostile(st.floats(0.0, 150.0)),
+                altitude=good_or_hostile(st.floats(-10.0, 5000.0)),
+            ),
+        ),
         call("reset", st.tuples(fleet_indices(n))),
-        call("reset", st.just(()), kwargs_of(indices=fleet_indices(n), seed=good_or_hostile(st.integers(0, 2**64 - 1)))),
+        call(
+            "reset",
+            st.just(()),
+            kwargs_of(indices=fleet_indices(n), seed=good_or_hostile(st.integers(0, 2**64 - 1))),
+        ),
         fleet_set_state(n),
         call("snapshot"),
         call("restore", st.tuples(snapshot_refs())),
         call("definition"),
         call("__len__"),
-        prop("controls", "observations", "signal_array", "signals", "signal_columns", "signal_units", "spawn_positions", "n", "aircraft_count", "dt", "seed", "ccd", "threads", "time", "steps"),
+        prop(
+            "controls",
+            "observations",
+            "signal_array",
+            "signals",
+            "signal_columns",
+            "signal_units",
+            "spawn_positions",
+            "n",
+            "aircraft_count",
+            "dt",
+            "seed",
+            "ccd",
+            "threads",
+            "time",
+            "steps",
+        ),
     )
 
 
@@ -783,7 +1086,7 @@ class Write:
         return f".controls[{self.row}, {self.col}] = {self.value!r}"
 
 
-def fleet_setup(draw):  # type: ignore[no-untyped-def]
+def fleet_setup(draw: Draw) -> tuple[pfc.Fleet, int]:
     n = draw(st.integers(1, 6), label="n")
     f = pfc.Fleet(
         draw(st.sampled_from(pfc.PRESETS), label="preset"),
@@ -812,7 +1115,9 @@ def test_fleet_calls(data: st.DataObject) -> None:
             continue
         raised, _ = checked(f, lambda: c.run(f, ctx), f"fleet{c!r}")
         if not raised and c.name == "step":
-            assert non_finite(f.controls, "controls") == [], "a step returned with non-finite controls"
+            assert (
+                non_finite(f.controls, "controls") == []
+            ), "a step returned with non-finite controls"
 
 
 # A caller may make the controls array read-only (``fleet.controls.flags.writeable = False``);
@@ -833,16 +1138,25 @@ def test_fleet_with_read_only_controls(data: st.DataObject) -> None:
 @FUZZ
 @given(
     aircraft=AIRCRAFT,
-    n=st.one_of(st.integers(1, 6), st.integers(max_value=0), st.integers(min_value=2**20 + 1), WEIRD, FLOATS),
+    n=st.one_of(
+        st.integers(1, 6), st.integers(max_value=0), st.integers(min_value=2**20 + 1), WEIRD, FLOATS
+    ),
     kwargs=kwargs_of(
         dt=st.one_of(st.sampled_from([1 / 120, 0.1, 1e-40]), SCALARS),
         seed=good_or_hostile(st.integers(0, 2**64 - 1)),
-        threads=st.one_of(st.none(), st.integers(1, 2), st.integers(max_value=0), st.integers(min_value=257), WEIRD, FLOATS),
+        threads=st.one_of(
+            st.none(),
+            st.integers(1, 2),
+            st.integers(max_value=0),
+            st.integers(min_value=257),
+            WEIRD,
+            FLOATS,
+        ),
         wind=st.one_of(st.none(), vectors(3, 50.0), st.just(lambda p, t: (0.0, 0.0, 0.0))),
         ccd=good_or_hostile(st.booleans()),
     ),
 )
-def test_fleet_constructor(aircraft: object, n: object, kwargs: dict) -> None:  # type: ignore[type-arg]
+def test_fleet_constructor(aircraft: object, n: object, kwargs: dict[str, Any]) -> None:
     raised, f = checked(None, lambda: pfc.Fleet(aircraft, n, **kwargs), "pfc.Fleet(...)")
     if not raised:
         checked(f, lambda: f.step(n=3), "fleet.step(n=3)")
@@ -858,8 +1172,12 @@ MISSION = good_or_hostile(st.floats(-1e3, 1e4))
 @FEW
 @given(
     kwargs=kwargs_of(
-        target_altitude=MISSION, turn_deg=MISSION, turn_bank_deg=MISSION, climb_pitch_deg=MISSION,
-        rotate_speed_kmh=MISSION, cruise_speed_kmh=MISSION,
+        target_altitude=MISSION,
+        turn_deg=MISSION,
+        turn_bank_deg=MISSION,
+        climb_pitch_deg=MISSION,
+        rotate_speed_kmh=MISSION,
+        cruise_speed_kmh=MISSION,
     ),
     preset=st.sampled_from(pfc.PRESETS),
     trimmed=st.booleans(),
@@ -867,13 +1185,17 @@ MISSION = good_or_hostile(st.floats(-1e3, 1e4))
     aircraft=INDEX,
     ticks=st.integers(1, 40),
 )
-def test_pilot(kwargs: dict, preset: str, trimmed: bool, target: object, aircraft: object, ticks: int) -> None:  # type: ignore[type-arg]
+def test_pilot(
+    kwargs: dict, preset: str, trimmed: bool, target: object, aircraft: object, ticks: int
+) -> None:
     raised, pilot = checked(None, lambda: pfc.Pilot(**kwargs), "pfc.Pilot(...)")
     if raised:
         return
     for k, v in kwargs.items():
         if v is not None:
-            assert pilot.config[k] == float(np.float32(float(v))), k  # stored as the f32 it flies with
+            assert pilot.config[k] == float(
+                np.float32(float(v))
+            ), k  # stored as the f32 it flies with
     sim = pfc.Sim(preset)
     if trimmed:
         with contextlib.suppress(pfc.TrimError):  # the glider has no engine to hold level flight
@@ -892,8 +1214,11 @@ ANGLES = good_or_hostile(st.floats(-720.0, 720.0))
 
 
 @FUZZ
-@given(args=st.lists(ANGLES, max_size=4), kwargs=kwargs_of(heading_deg=ANGLES, pitch_deg=ANGLES, bank_deg=ANGLES))
-def test_attitude(args: list, kwargs: dict) -> None:  # type: ignore[type-arg]
+@given(
+    args=st.lists(ANGLES, max_size=4),
+    kwargs=kwargs_of(heading_deg=ANGLES, pitch_deg=ANGLES, bank_deg=ANGLES),
+)
+def test_attitude(args: list[Any], kwargs: dict[str, Any]) -> None:
     raised, q = checked(None, lambda: pfc.attitude(*args, **kwargs), "pfc.attitude(...)")
     if not raised:
         assert len(q) == 4 and abs(math.fsum(c * c for c in q) - 1.0) < 1e-6  # a unit quaternion
@@ -910,17 +1235,36 @@ def test_wind_from(speed: object, from_deg: object) -> None:
 
 
 @FUZZ
+# Hostile angle lists pinned as examples: text numpy cannot read and a ragged list.
+@example(aircraft="trainer", surface=0, alpha="", kwargs={})
+@example(aircraft="trainer", surface=0, alpha=[[1.0, 2.0], [3.0]], kwargs={})
 @given(
     aircraft=st.one_of(st.sampled_from(pfc.PRESETS), AIRCRAFT),
-    surface=st.one_of(st.integers(-5, 5), st.sampled_from(["wing_inner", "elevator", "rudder", "aileron", "nope"]), SCALARS),
-    alpha=st.one_of(st.lists(st.floats(-180.0, 180.0), max_size=6), st.lists(FLOATS, max_size=4), hostile_arrays(), WEIRD),
+    surface=st.one_of(
+        st.integers(-5, 5),
+        st.sampled_from(["wing_inner", "elevator", "rudder", "aileron", "nope"]),
+        SCALARS,
+    ),
+    alpha=st.one_of(
+        st.lists(st.floats(-180.0, 180.0), max_size=6),
+        st.lists(FLOATS, max_size=4),
+        st.lists(SCALARS, max_size=4),
+        hostile_arrays(),
+        WEIRD,
+    ),
     kwargs=kwargs_of(
         model=st.one_of(st.sampled_from([None, "spec", "khan_nahon", "SPEC", ""]), SCALARS),
         deflection_deg=good_or_hostile(st.floats(-90.0, 90.0)),
     ),
 )
-def test_surface_coefficients(aircraft: object, surface: object, alpha: object, kwargs: dict) -> None:  # type: ignore[type-arg]
-    raised, out = checked(None, lambda: pfc.surface_coefficients(aircraft, surface, alpha, **kwargs), "pfc.surface_coefficients(...)")
+def test_surface_coefficients(
+    aircraft: object, surface: object, alpha: object, kwargs: dict[str, Any]
+) -> None:
+    raised, out = checked(
+        None,
+        lambda: pfc.surface_coefficients(aircraft, surface, alpha, **kwargs),
+        "pfc.surface_coefficients(...)",
+    )
     if not raised:
         cl, cd, cm = out
         assert cl.dtype == cd.dtype == cm.dtype == np.float64
@@ -930,19 +1274,27 @@ def test_surface_coefficients(aircraft: object, surface: object, alpha: object, 
 @FUZZ
 @given(
     d=definitions(),
-    entry=st.sampled_from(["Sim", "Fleet", "aircraft_definition", "surface_coefficients", "add_aircraft"]),
+    entry=st.sampled_from(
+        ["Sim", "Fleet", "aircraft_definition", "surface_coefficients", "add_aircraft"]
+    ),
 )
-def test_definition_dicts(d: dict, entry: str) -> None:  # type: ignore[type-arg]
+def test_definition_dicts(d: dict[str, Any], entry: str) -> None:
     if entry == "add_aircraft":
         sim = pfc.Sim()
-        checked(sim, lambda: sim.add_aircraft(d, position=(0.0, 500.0, 0.0), velocity=(0.0, 0.0, -50.0)), "sim.add_aircraft(d)")
+        checked(
+            sim,
+            lambda: sim.add_aircraft(d, position=(0.0, 500.0, 0.0), velocity=(0.0, 0.0, -50.0)),
+            "sim.add_aircraft(d)",
+        )
         checked(sim, lambda: sim.step(30), "sim.step(30)")
         return
     make = {
         "Sim": lambda: pfc.Sim(d),
         "Fleet": lambda: pfc.Fleet(d, n=2),
         "aircraft_definition": lambda: pfc.aircraft_definition(d),
-        "surface_coefficients": lambda: pfc.surface_coefficients(d, 0, [-180.0, -10.0, 0.0, 15.0, 90.0]),
+        "surface_coefficients": lambda: pfc.surface_coefficients(
+            d, 0, [-180.0, -10.0, 0.0, 15.0, 90.0]
+        ),
     }[entry]
     raised, obj = checked(None, make, f"pfc.{entry}(d)")
     if raised:
@@ -954,10 +1306,33 @@ def test_definition_dicts(d: dict, entry: str) -> None:  # type: ignore[type-arg
         checked(obj, lambda: obj.step(n=60), "step(n=60)")
 
 
-PRESET_TOML = {name: (REPO / "crates/pfc-rapier/presets" / f"{name}.toml").read_text() for name in pfc.PRESETS}
+PRESET_TOML = {
+    name: (REPO / "crates/pfc-rapier/presets" / f"{name}.toml").read_text() for name in pfc.PRESETS
+}
 TOML_TOKENS = st.sampled_from(
-    ["nan", "inf", "-inf", "1e999", "-0.0", "0x7fffffffffffffff", "99999999999999999999", "1e-45",
-     "3.5e38", '"x"', "[", "]", "{", "=", "[[surfaces]]", "[engine]", "true", "''", "\x00", "\n", "#"]
+    [
+        "nan",
+        "inf",
+        "-inf",
+        "1e999",
+        "-0.0",
+        "0x7fffffffffffffff",
+        "99999999999999999999",
+        "1e-45",
+        "3.5e38",
+        '"x"',
+        "[",
+        "]",
+        "{",
+        "=",
+        "[[surfaces]]",
+        "[engine]",
+        "true",
+        "''",
+        "\x00",
+        "\n",
+        "#",
+    ]
 )
 TOML_DIR = tempfile.TemporaryDirectory(prefix="pfc-fuzz-")
 
@@ -965,10 +1340,15 @@ TOML_DIR = tempfile.TemporaryDirectory(prefix="pfc-fuzz-")
 @FEW
 @given(
     preset=st.sampled_from(pfc.PRESETS),
-    edits=st.lists(st.tuples(st.floats(0.0, 1.0), st.integers(0, 12), st.one_of(TOML_TOKENS, st.text(max_size=6))), max_size=4),
+    edits=st.lists(
+        st.tuples(
+            st.floats(0.0, 1.0), st.integers(0, 12), st.one_of(TOML_TOKENS, st.text(max_size=6))
+        ),
+        max_size=4,
+    ),
     entry=st.sampled_from(["Sim", "aircraft_definition", "Path"]),
 )
-def test_toml_files(preset: str, edits: list, entry: str) -> None:  # type: ignore[type-arg]
+def test_toml_files(preset: str, edits: list[tuple[float, int, str]], entry: str) -> None:
     text = PRESET_TOML[preset]
     for where, cut, token in edits:  # replace `cut` characters at a fraction `where` of the text
         i = int(where * len(text))
@@ -988,7 +1368,12 @@ def test_toml_files(preset: str, edits: list, entry: str) -> None:  # type: igno
 def test_snapshots_cannot_be_made_copied_or_pickled() -> None:
     sim = pfc.Sim()
     snap = sim.snapshot()
-    for make in (lambda: pfc.Snapshot(), lambda: pickle.dumps(snap), lambda: copy.deepcopy(snap), lambda: copy.copy(snap)):
+    for make in (
+        lambda: pfc.Snapshot(),
+        lambda: pickle.dumps(snap),
+        lambda: copy.deepcopy(snap),
+        lambda: copy.copy(snap),
+    ):
         raised, _ = checked(sim, make, "snapshot copy")
         assert raised
     assert snap.steps == 0 and snap.time == 0.0
@@ -1006,9 +1391,18 @@ def test_presets_are_fresh_lists() -> None:
 
 REENTRANT = st.sampled_from(
     [
-        Call("step"), Call("step", (10,)), Call("state", None), Call("signals", None), Call("time", None),
-        Call("set_controls", (), {"throttle": 0.5}), Call("set_state", (), {"position": (0.0, 800.0, 0.0)}),
-        Call("trim"), Call("reset"), Call("snapshot"), Call("get_surfaces"), Call("add_aircraft"),
+        Call("step"),
+        Call("step", (10,)),
+        Call("state", None),
+        Call("signals", None),
+        Call("time", None),
+        Call("set_controls", (), {"throttle": 0.5}),
+        Call("set_state", (), {"position": (0.0, 800.0, 0.0)}),
+        Call("trim"),
+        Call("reset"),
+        Call("snapshot"),
+        Call("get_surfaces"),
+        Call("add_aircraft"),
         Call("debug_lines"),
     ]
 )
@@ -1037,47 +1431,60 @@ def test_sim_called_from_its_own_wind_callable(inner: Call, steps: int, catch: b
     try:
         sim.step(steps)
     except BaseException as e:  # noqa: BLE001
-        assert is_allowed(e), f"step, its wind callable calling sim{inner!r}, raised {type(e).__name__}: {e}"
+        assert is_allowed(
+            e
+        ), f"step, its wind callable calling sim{inner!r}, raised {type(e).__name__}: {e}"
     for e in errors:
-        assert is_allowed(e), f"sim{inner!r} inside the wind callable raised {type(e).__name__}: {e}"
+        assert is_allowed(
+            e
+        ), f"sim{inner!r} inside the wind callable raised {type(e).__name__}: {e}"
     assert outputs_problems(sim) == []
 
 
-THREAD_CALLS = [
-    Call("time", None), Call("observations", None), Call("steps", None), Call("snapshot"),
-    Call("reset"), Call("trim"), Call("step"), Call("definition"),
+#: Calls made on a Fleet while another thread steps it, per method.
+THREAD_CALLS = 50
+THREAD_METHODS = [
+    Call("time", None),
+    Call("observations", None),
+    Call("steps", None),
+    Call("snapshot"),
+    Call("reset"),
+    Call("trim"),
+    Call("step"),
+    Call("definition"),
 ]
 
 
-@pytest.mark.parametrize("other", THREAD_CALLS, ids=repr)
+@pytest.mark.parametrize("other", THREAD_METHODS, ids=repr)
 def test_fleet_used_by_two_threads(other: Call) -> None:
-    """One thread steps a Fleet (the interpreter released) while this one calls it."""
+    """One thread steps a Fleet over and over (the interpreter released while it steps) while this
+    one makes THREAD_CALLS calls on it."""
     f = pfc.Fleet(n=64, threads=1)
     f.trim(airspeed=50.0, altitude=800.0)
-    done, errors = threading.Event(), []
+    started, stop, errors = threading.Event(), threading.Event(), []
 
     def stepper() -> None:
+        started.set()
         try:
-            for _ in range(5):
-                f.step(n=120)
+            while not stop.is_set():
+                f.step(n=60)
+                time.sleep(0.001)  # a gap in which a call that waits for the Fleet gets it
         except BaseException as e:  # noqa: BLE001
             errors.append(e)
-        finally:
-            done.set()
 
     t = threading.Thread(target=stepper)
     t.start()
-    calls = 0
-    while not done.is_set():
+    assert started.wait(10.0)
+    for _ in range(THREAD_CALLS):
         try:
             other.run(f, {})
         except BaseException as e:  # noqa: BLE001
             errors.append(e)
-        calls += 1
+    stop.set()
     t.join()
     bad = [f"{type(e).__name__}: {e}" for e in errors if not is_allowed(e)]
     assert not bad, f"fleet{other!r} while another thread steps: {sorted(set(bad))}"
-    assert outputs_problems(f) == [] and calls > 0
+    assert outputs_problems(f) == []
 
 
 def test_sim_used_by_two_threads() -> None:
@@ -1096,7 +1503,12 @@ def test_sim_used_by_two_threads() -> None:
     assert inside.wait(10.0)
     # Released from another thread: if the calls below wait for the step, they wait 0.5 s.
     threading.Timer(0.5, proceed.set).start()
-    for c in (Call("time", None), Call("state", None), Call("set_controls", (), {"throttle": 1.0}), Call("snapshot")):
+    for c in (
+        Call("time", None),
+        Call("state", None),
+        Call("set_controls", (), {"throttle": 1.0}),
+        Call("snapshot"),
+    ):
         try:
             c.run(sim, {})
         except BaseException as e:  # noqa: BLE001
@@ -1271,7 +1683,13 @@ INTERRUPT_CASES: dict[str, str] = {
 
 def child_source(body: str) -> str:
     return "\n".join(
-        [CHILD_PRELUDE, CHILD_HELPERS, f"INTERRUPT_AFTER = {INTERRUPT_AFTER}", CHILD_RUN, textwrap.dedent(body)]
+        [
+            CHILD_PRELUDE,
+            CHILD_HELPERS,
+            f"INTERRUPT_AFTER = {INTERRUPT_AFTER}",
+            CHILD_RUN,
+            textwrap.dedent(body),
+        ]
     )
 
 
@@ -1281,10 +1699,18 @@ def run_child(body: str, timeout: float) -> str:
     try:
         p = subprocess.run(
             [sys.executable, "-c", child_source(body)],
-            capture_output=True, text=True, timeout=timeout, env=env, check=False,
+            capture_output=True,
+            text=True,
+            timeout=timeout,
+            env=env,
+            check=False,
         )
     except subprocess.TimeoutExpired as e:
-        out = (e.stdout or b"").decode(errors="replace") if isinstance(e.stdout, bytes) else (e.stdout or "")
+        out = (
+            (e.stdout or b"").decode(errors="replace")
+            if isinstance(e.stdout, bytes)
+            else (e.stdout or "")
+        )
         return f"FAIL hung: still running after {timeout} s ({out.strip()[-200:]!r})"
     if p.returncode < 0:
         tail = p.stderr.strip().splitlines()[:3]
@@ -1299,13 +1725,14 @@ _CHILDREN: dict[str, concurrent.futures.Future[str]] = {}
 
 
 @pytest.fixture(scope="module", autouse=True)
-def _children(request: pytest.FixtureRequest):  # type: ignore[no-untyped-def]
+def _children(request: pytest.FixtureRequest) -> Iterator[None]:
     """Start the child-process cases selected in this run, before the module's first test, so
-    that they run (a few at a time) while the in-process properties do."""
+    that they run (two at a time) while the in-process properties do."""
     selected = [
         item.callspec.params["case"]
         for item in request.session.items
-        if getattr(item, "module", None) is sys.modules[__name__] and hasattr(item, "callspec")
+        if getattr(item, "module", None) is sys.modules[__name__]
+        and hasattr(item, "callspec")
         and "case" in item.callspec.params
     ]
     pool = concurrent.futures.ThreadPoolExecutor(CHILD_WORKERS)

@@ -38,7 +38,11 @@ def test_soak_command_line() -> None:
 def test_the_soak_notices_a_fault_that_is_accepted_or_changes_the_fleet() -> None:
     s = soak.Soak(aircraft=4, seed=0)
     s.refused("a call that raises nothing", "velocity", lambda: None)
-    s.refused("a call that raises after moving the Fleet", "position", lambda: (s.fleet.reset(), s.fleet.set_state(position=[[0.0, 0.0]])))
+    s.refused(
+        "a call that raises after moving the Fleet",
+        "position",
+        lambda: (s.fleet.reset(), s.fleet.set_state(position=[[0.0, 0.0]])),
+    )
     assert s.result.failures == [
         "step 0: a call that raises nothing was accepted",
         "step 0: a call that raises after moving the Fleet was refused but changed the Fleet",
