@@ -306,26 +306,35 @@ class Soak:
         r.rss_start = r.rss_peak = rss()
         controls = self.fleet.controls.copy()
         next_log = start + 10.0
-        for s in range(steps):
-            if s % CONTROL_PERIOD == 0:
-                controls = self.random_controls()
-            self.fleet.step(controls)
-            self.sim.step()
-            r.steps += 1
-            r.sim_aircraft_steps += self.sim.aircraft_count
-            bad = self.count_non_finite()
-            if bad:
-                r.non_finite += bad
-                self.fail(f"{bad} non-finite observations or signals")
-            if self.rng.random() < FAULT_RATE:
-                self.inject(self.next_kind())
-            now_rss = rss()
-            r.rss_peak = max(r.rss_peak, now_rss)
-            if s + 1 == warmup:
-                r.rss_start = now_rss
-            if time.perf_counter() > next_log:
-                log(f"  ... {r.aircraft_steps:,} aircraft-steps, RSS {now_rss / 2**20:.1f} MiB")
-                next_log += 10.0
+        doing = "the first step"
+        try:
+            for s in range(steps):
+                if s % CONTROL_PERIOD == 0:
+                    controls = self.random_controls()
+                doing = "a step"
+                self.fleet.step(controls)
+                self.sim.step()
+                r.steps += 1
+                r.sim_aircraft_steps += self.sim.aircraft_count
+                bad = self.count_non_finite()
+                if bad:
+                    r.non_finite += bad
+                    self.fail(f"{bad} non-finite observations or signals")
+                if self.rng.random() < FAULT_RATE:
+                    kind = self.next_kind()
+                    doing = f"the fault {kind}"
+                    self.inject(kind)
+                now_rss = rss()
+                r.rss_peak = max(r.rss_peak, now_rss)
+                if s + 1 == warmup:
+                    r.rss_start = now_rss
+                if time.perf_counter() > next_log:
+                    log(f"  ... {r.aircraft_steps:,} aircraft-steps, RSS {now_rss / 2**20:.1f} MiB")
+                    next_log += 10.0
+        except (KeyboardInterrupt, SystemExit):
+            raise
+        except BaseException as e:  # noqa: BLE001 - pyo3's PanicException is a BaseException
+            self.fail(f"{doing} raised {type(e).__name__}: {e}; the soak stopped there")
         r.wall = time.perf_counter() - start
         r.rss_end = rss()
         missing = [k for k, v in r.faults.items() if v == 0]

@@ -47,3 +47,14 @@ def test_the_soak_notices_a_fault_that_is_accepted_or_changes_the_fleet() -> Non
         "step 0: a call that raises nothing was accepted",
         "step 0: a call that raises after moving the Fleet was refused but changed the Fleet",
     ]
+
+
+def test_the_soak_reports_an_exception_and_stops() -> None:
+    s = soak.Soak(aircraft=4, seed=0)
+    s.fleet.controls.flags.writeable = False  # so the first step cannot copy the controls in
+    r = s.run(steps=400, log=lambda _: None)
+    assert r.steps == 0 and not r.ok
+    assert r.failures[0].startswith(
+        "step 0: a step raised ArgumentError: controls: the controls array cannot be written"
+    ), r.failures
+    assert r.failures[0].endswith("; the soak stopped there")
