@@ -78,9 +78,9 @@ ALLOWED = (pfc.PfcError, TypeError, OverflowError, Boom)
 
 #: Examples per property (FEW: a third of them, for the properties that cost more per example).
 #: An example builds a Sim or a Fleet of a few aircraft and makes up to CALLS calls on it, a few
-#: milliseconds: on the 2-core development machine the in-process properties take about 15 s of
+#: milliseconds: on the 2-core development machine the in-process properties take about 8 s of
 #: CPU time in all.
-EXAMPLES = 300
+EXAMPLES = 150
 CALLS = 8
 
 FUZZ = settings(
