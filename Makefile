@@ -89,7 +89,7 @@ bench:
 ## soak: a Fleet of 4096 trainers for 10⁷ aircraft-steps with faults injected between steps
 ## (teleports, NaN and 1e30 velocities and spins, resets, snapshot/restore, engine failures in a
 ## companion Sim); fails on any non-finite output, a fault not refused cleanly, or RSS growth past
-## its bound (scripts/soak.py). Not part of make test: about 65 s on the 2-core machine under load
+## its bound (scripts/soak.py). Not part of make test: about 60 s on the 2-core machine under load
 ## (tests/python/test_soak.py runs the same code for 10⁵ aircraft-steps). Figures: docs/reliability.md.
 soak: install-dev
 	$(VPY) scripts/soak.py --aircraft 4096 --aircraft-steps 1e7

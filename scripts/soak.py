@@ -84,7 +84,7 @@ WARMUP_FRACTION = 0.1
 #: Allowed growth of the resident set from the end of the warm-up to the end: RSS_SLACK plus
 #: RSS_PER_AIRCRAFT for each aircraft of the Fleet (`rss_limit`). What grows in a healthy run is
 #: rapier's per-aircraft state that is first allocated when an aircraft first touches the ground
-#: after a reset or a teleport (contact pairs and manifolds): about 2.3 KiB per aircraft, and it
+#: after a reset or a teleport (contact pairs and manifolds): about 2 KiB per aircraft, and it
 #: saturates once every aircraft has been down (measured: 1024 aircraft, resets and teleports for
 #: 16 000 steps, +0.6 +0.7 +0.7 +0.1 +0.2 +0.1 +0.0 MiB per 2000 steps). The limit is far below any
 #: leak that scales with the work: one leaked snapshot per snapshot fault (18.5 MiB each at 4096
