@@ -12,7 +12,7 @@ import pfc
 SUBCLASSES = [
     pfc.DefinitionError, pfc.PresetError, pfc.AircraftFileError, pfc.ArgumentError,
     pfc.ShapeError, pfc.AircraftIndexError, pfc.WindError, pfc.SnapshotError, pfc.TrimError,
-    pfc.InternalError,
+    pfc.BusyError, pfc.InternalError,
 ]  # fmt: skip
 
 
@@ -265,7 +265,7 @@ def test_every_error_class_is_defined_once_and_reachable() -> None:
     import pfc._pfc
     import pfc.errors
 
-    assert pfc.errors.__all__[0] == "PfcError" and len(pfc.errors.__all__) == 11
+    assert pfc.errors.__all__[0] == "PfcError" and len(pfc.errors.__all__) == 12
     for name in pfc.errors.__all__:
         cls = getattr(pfc.errors, name)
         assert getattr(pfc, name) is cls and getattr(pfc._pfc, name) is cls
@@ -289,6 +289,7 @@ def test_the_rust_error_enum_maps_onto_every_class() -> None:
         "Wind": "WindError",
         "Snapshot": "SnapshotError",
         "Trim": "TrimError",
+        "Busy": "BusyError",
         "Internal": "InternalError",
     }
     # Every class but the base is raised by exactly one Rust variant.
