@@ -231,3 +231,137 @@ fn tick_thrust_along_the_nose_at_the_centre_of_mass() {
     let (s, _) = calm_tick(&a, &body, &inputs, dt);
     assert_eq!(s.engines[0].rpm, 27.0, "from rest: 1350·0.02");
 }
+
+/// FNV-1a over `text`. The tick's text is `Debug` output, which prints each `f32` as the shortest
+/// text that reads back to the same bits, so equal text is equal bits.
+fn fnv1a(hash: &mut u64, text: &str) {
+    for b in text.bytes() {
+        *hash ^= b as u64;
+        *hash = hash.wrapping_mul(0x0000_0100_0000_01b3);
+    }
+}
+
+/// Every field of `out` and `state` the tick wrote, by name, so that a field added later does not
+/// change the text of the fields that were there.
+fn tick_text(out: &Output, state: &State) -> String {
+    let o = out;
+    let engines: Vec<_> = state
+        .engines
+        .iter()
+        .map(|e| (e.rpm, e.propeller_angle_deg))
+        .collect();
+    format!(
+        "{:?}{:?}{:?}{:?}{:?}{:?}{:?}{:?}{:?}{:?}{:?}{:?}{:?}{:?}{:?}{:?}|{:?}{:?}{:?}{:?}{:?}{:?}{:?}{:?}{:?}",
+        o.impulses,
+        o.torque_impulse,
+        o.linear_velocity,
+        o.angular_velocity,
+        o.guarded_angular_velocity,
+        o.damping_multiplier,
+        o.thrust,
+        o.engine_thrust,
+        o.wind,
+        o.airspeed,
+        o.density,
+        o.aero_force,
+        o.guard,
+        o.surfaces,
+        o.orientation,
+        o.ran,
+        state.time,
+        engines,
+        state.applied,
+        state.flap_angle_deg,
+        state.wind,
+        state.agl_smoothed,
+        state.g_load,
+        state.prev_velocity,
+        state.signals,
+    )
+}
+
+/// The static engine's whole tick, bit for bit, as the code computed it before the propeller model
+/// existed (the digests were recorded on commit 3053e4d): a spool-up and throttle changes in a gusty
+/// cruise on the 8-panel aircraft, a twin losing an engine at half health in a climbing turn, a
+/// destroyed aircraft, and a start from rest on the ground.
+#[test]
+fn static_engine_ticks_are_bit_identical_to_before_the_propeller() {
+    use pfc_core::math::Quat;
+    use pfc_core::model::BodyState;
+    let dt: Real = 1.0 / 120.0;
+    let run = |a: &pfc_core::aircraft::Aircraft,
+               body: BodyState,
+               wind: &mut ConstantWind,
+               agl: Real,
+               inputs: &dyn Fn(u32) -> Inputs| {
+        let (mut state, mut out) = (State::new(a), Output::new(a));
+        let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+        for tick in 0..240u32 {
+            let mut env = Environment {
+                weather: &mut *wind,
+                agl,
+            };
+            step(a, &mut state, &body, &inputs(tick), &mut env, dt, &mut out);
+            fnv1a(&mut h, &tick_text(&out, &state));
+        }
+        h
+    };
+    let throttle = |t: Real| Inputs {
+        controls: ControlInputs {
+            throttle: t,
+            pitch: 0.1,
+            roll: -0.2,
+            ..Default::default()
+        },
+        ..Default::default()
+    };
+    let cruise = BodyState {
+        position: Vec3::new(0.0, 600.0, 0.0),
+        linear_velocity: Vec3::new(0.5, -1.5, -52.0),
+        angular_velocity: Vec3::new(0.02, -0.01, 0.05),
+        ..Default::default()
+    };
+    let eight = common::eight_panel_aircraft();
+    let mut gusty = ConstantWind::from_direction(8.0, 250.0);
+    let spool = run(&eight, cruise, &mut gusty, 550.0, &|t| {
+        throttle(if t < 150 { 1.0 } else { 0.3 })
+    });
+
+    let mut twin_def = common::light_aircraft_def();
+    twin_def.engine.num_engines = 2;
+    twin_def.engine.mounts = vec![[-2.0, 0.0, -1.0], [2.0, 0.0, -1.0]];
+    let twin = twin_def.validate().unwrap();
+    let climbing = BodyState {
+        orientation: Quat::from_axis_angle(&Vec3::x_axis(), 0.15)
+            * Quat::from_axis_angle(&Vec3::z_axis(), 0.3),
+        linear_velocity: Vec3::new(3.0, 4.0, -45.0),
+        angular_velocity: Vec3::new(0.1, 0.2, -0.05),
+        ..cruise
+    };
+    let mut calm = ConstantWind::calm();
+    let engine_out = run(&twin, climbing, &mut calm, 600.0, &|t| Inputs {
+        hull_health: 0.5,
+        failed_engines: if t >= 60 { 0b10 } else { 0 },
+        ..throttle(0.8)
+    });
+    let destroyed = run(&eight, cruise, &mut calm, 550.0, &|t| Inputs {
+        destroyed: t >= 100,
+        ..throttle(1.0)
+    });
+    let at_rest = BodyState {
+        position: Vec3::new(0.0, 1.2, 0.0),
+        ..Default::default()
+    };
+    let from_rest = run(&eight, at_rest, &mut calm, 1.2, &|_| throttle(1.0));
+    let got = [spool, engine_out, destroyed, from_rest];
+    assert_eq!(
+        got,
+        [
+            0xc8da_1abf_277b_36ba,
+            0x669e_b00c_923e_162e,
+            0x4391_7844_2402_4035,
+            0x9447_b193_66a9_2ad8,
+        ],
+        "{got:#x?}"
+    );
+}
