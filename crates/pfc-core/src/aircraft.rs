@@ -29,7 +29,7 @@ use alloc::vec::Vec;
 use crate::aero::{AeroConstants, AeroParams, LiftModel, SurfaceFrame};
 use crate::atmosphere::Atmosphere;
 use crate::controls::{ControlAxis, FlapController, InputShaper};
-use crate::engine::{EngineDef, MAX_ENGINES};
+use crate::engine::{EngineDef, EngineModel, MAX_ENGINES};
 use crate::math::{self, Quat, Real, Vec3};
 pub use crate::panel::Panel;
 
@@ -38,6 +38,7 @@ mod collider;
 #[cfg(feature = "toml")]
 mod toml_io;
 use crate::panel::PanelLanes;
+use crate::propeller::{self, Propeller};
 use crate::wind::WindParams;
 pub use check::DefinitionError;
 use check::{Check, Checked};
@@ -307,6 +308,7 @@ pub struct Aircraft {
     center_of_mass: Vec3,
     max_deflection: Real,
     lanes: Vec<PanelLanes>,
+    propeller: Option<Propeller>,
 }
 
 impl Aircraft {
@@ -334,6 +336,10 @@ impl Aircraft {
     /// panels.
     pub(crate) fn panel_lanes(&self) -> &[PanelLanes] {
         &self.lanes
+    }
+    /// The propeller engine, when `engine.model` is `"propeller"` (docs/model.md §4.1).
+    pub fn propeller(&self) -> Option<&Propeller> {
+        self.propeller.as_ref()
     }
     /// Number of engines.
     pub fn engine_count(&self) -> usize {
@@ -442,6 +448,7 @@ impl AircraftDef {
         for (i, m) in e.mounts.iter().enumerate() {
             c.finite3(&format!("engine.mounts[{i}]"), m)?;
         }
+        let propeller = check_propeller(&c, e)?;
 
         let w = &self.wind;
         c.non_negative("wind.wind_scale", w.wind_scale)?;
@@ -528,6 +535,49 @@ impl AircraftDef {
             engine_mounts,
             center_of_mass: com,
             max_deflection: math::rad(self.max_control_deflection_deg),
+            propeller,
         })
     }
+}
+
+/// The propeller model's fields (checked whatever the model, so that a definition is valid for
+/// both), and the propeller engine when it is the model: its idle RPM must be below the RPM at
+/// which full throttle holds the standing propeller.
+fn check_propeller(c: &Check<'_>, e: &EngineDef) -> Result<Option<Propeller>, DefinitionError> {
+    c.positive("engine.rated_power", e.rated_power)?;
+    c.within(
+        "engine.rated_power",
+        e.rated_power,
+        0.0,
+        propeller::MAX_RATED_POWER,
+    )?;
+    c.within(
+        "engine.propeller_diameter",
+        e.propeller_diameter,
+        propeller::MIN_PROPELLER_DIAMETER,
+        propeller::MAX_PROPELLER_DIAMETER,
+    )?;
+    c.within(
+        "engine.inertia",
+        e.inertia,
+        propeller::MIN_ROTOR_INERTIA,
+        propeller::MAX_ROTOR_INERTIA,
+    )?;
+    if e.model != EngineModel::Propeller {
+        return Ok(None);
+    }
+    let p = Propeller::new(e);
+    if p.idle_torque_fraction >= 1.0 {
+        let full = p.steady_rpm(1.0, 0.0, propeller::RATED_DENSITY, 1.0);
+        return Err(c.err(
+            "engine.idle_rpm",
+            format!(
+                "must be below the RPM at which full throttle holds the standing propeller at sea \
+                 level ({full:.1} rev/min with this rated_power, max_rpm and propeller_diameter), \
+                 got {:?}",
+                e.idle_rpm
+            ),
+        ));
+    }
+    Ok(Some(p))
 }

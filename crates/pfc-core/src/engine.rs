@@ -1,6 +1,13 @@
 //! Engines: RPM spool and thrust.
 //!
-//! # The model (docs/model.md §4)
+//! Every aircraft's engines share one [`EngineDef`], whose [`EngineModel`] picks the physics:
+//!
+//! - [`EngineModel::Static`], the default and the original add-on's model, described below and
+//!   computed by [`step_engines`];
+//! - [`EngineModel::Propeller`], a piston engine driving a fixed-pitch propeller, in
+//!   [`crate::propeller`] (docs/model.md §4.1).
+//!
+//! # The static model (docs/model.md §4)
 //!
 //! The engine is always on. Each engine's RPM starts at 0 and moves linearly toward the governed RPM
 //!
@@ -34,18 +41,39 @@ pub const MAX_ENGINES: usize = 32;
 /// RPM to propeller degrees per second (360° per revolution / 60 s).
 pub const RPM_TO_DEG_PER_S: Real = 6.0;
 
-/// The engine tunables, shared by all engines of an aircraft.
+/// Which physics turns the throttle into thrust (docs/model.md §4).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(rename_all = "snake_case"))]
+pub enum EngineModel {
+    /// The add-on's model: the RPM slews toward a governed target, thrust is a fraction of
+    /// `max_thrust_per_engine` with no airspeed or density term ([`step_engines`]).
+    #[default]
+    Static,
+    /// A piston engine driving a fixed-pitch propeller: shaft power from throttle, RPM and density,
+    /// thrust and torque from the propeller's CT(J) and CP(J), RPM from the torque balance
+    /// ([`crate::propeller`], docs/model.md §4.1).
+    Propeller,
+}
+
+/// The engine tunables, shared by all engines of an aircraft. The static model reads
+/// `max_thrust_per_engine` and `rpm_rate`; the propeller model reads `rated_power`,
+/// `propeller_diameter`, `inertia`, `reaction_torque` and `gyroscopic`; both read the rest.
 #[derive(Clone, Debug, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 #[cfg_attr(feature = "serde", serde(default, deny_unknown_fields))]
 pub struct EngineDef {
+    /// Which physics the engines use.
+    pub model: EngineModel,
     /// Number of engines (0 for a glider).
     pub num_engines: usize,
     /// Static thrust of one engine at full RPM and full health, N.
     pub max_thrust_per_engine: Real,
-    /// Idle RPM, rev/min.
+    /// Idle RPM, rev/min. Propeller model: the steady RPM at zero throttle, standing still at
+    /// standard sea-level density (the idle torque is computed from it).
     pub idle_rpm: Real,
-    /// Full-throttle RPM, rev/min.
+    /// Full-throttle RPM, rev/min. Propeller model: the RPM at which the engine makes
+    /// `rated_power`.
     pub max_rpm: Real,
     /// RPM slew rate, as a fraction of `max_rpm` per second, 1/s.
     pub rpm_rate: Real,
@@ -53,11 +81,24 @@ pub struct EngineDef {
     pub min_health_thrust_fraction: Real,
     /// Optional mount of each engine in the body frame, m. Empty: all at the centre of mass.
     pub mounts: alloc::vec::Vec<[Real; 3]>,
+    /// Propeller model: the shaft power of one engine at full throttle and `max_rpm`, standard
+    /// sea-level density and full health, W.
+    pub rated_power: Real,
+    /// Propeller model: the propeller's diameter D, m.
+    pub propeller_diameter: Real,
+    /// Propeller model: the moment of inertia of everything that turns with the shaft (propeller,
+    /// crankshaft, flywheel) about the shaft axis, kg·m².
+    pub inertia: Real,
+    /// Propeller model: apply the engine's reaction torque to the airframe.
+    pub reaction_torque: bool,
+    /// Propeller model: apply the gyroscopic torque of the spinning propeller to the airframe.
+    pub gyroscopic: bool,
 }
 
 impl Default for EngineDef {
     fn default() -> Self {
         Self {
+            model: EngineModel::Static,
             num_engines: 1,
             max_thrust_per_engine: 2500.0,
             idle_rpm: 800.0,
@@ -65,6 +106,15 @@ impl Default for EngineDef {
             rpm_rate: 0.5,
             min_health_thrust_fraction: 0.25,
             mounts: alloc::vec::Vec::new(),
+            // 160 hp (119.3 kW) at 2700 rpm: a Lycoming O-320 as in the Cessna 172.
+            rated_power: 119_300.0,
+            // The c172p's 75 in propeller (crate::propeller).
+            propeller_diameter: 1.905,
+            // The c172p propeller's 2.26 kg·m² plus about 0.14 kg·m² of crankshaft, flywheel
+            // and starter ring gear (crate::propeller).
+            inertia: 2.4,
+            reaction_torque: true,
+            gyroscopic: true,
         }
     }
 }

@@ -62,7 +62,8 @@
 //! |---|---|
 //! | [`aero`] | lift, drag and pitching moment of a panel; both lift models |
 //! | [`controls`] | inputs, control axes and deflections; flap ramp and input shaper |
-//! | [`engine`] | RPM spool, thrust, health |
+//! | [`engine`] | the engine models; the static one: RPM spool, thrust, health |
+//! | [`propeller`] | the propeller engine: shaft power, CT(J) and CP(J), the torque balance, torques |
 //! | [`atmosphere`] | air density: linear (the add-on's) or ISA |
 //! | [`damping`] | speed-scaled angular damping and fuselage drag |
 //! | [`wind`] | weather sources, boundary-layer gradient, gusts |
@@ -76,8 +77,8 @@
 //!
 //! ## Pipeline order
 //!
-//! [`model::step`] runs, every tick: guards → controls → engines → density and AGL → wind and
-//! airspeed → airflow and surfaces → fuselage drag → angular damping → signals. The [`model`] module
+//! [`model::step`] runs, every tick: guards → controls → density and AGL → wind and airspeed →
+//! engines → airflow and surfaces → fuselage drag → angular damping → signals. The [`model`] module
 //! documents each stage.
 //!
 //! ## Frames and units
@@ -105,6 +106,7 @@ mod lanes;
 pub mod math;
 pub mod model;
 mod panel;
+pub mod propeller;
 pub mod signals;
 mod state;
 pub mod trim;
@@ -124,7 +126,7 @@ pub mod prelude {
     pub use crate::aircraft::{Aircraft, AircraftDef, AirflowMode, DefinitionError, SurfaceDef};
     pub use crate::atmosphere::{Atmosphere, AtmosphereModel};
     pub use crate::controls::{ControlAxis, ControlInputs};
-    pub use crate::engine::EngineDef;
+    pub use crate::engine::{EngineDef, EngineModel};
     pub use crate::model::{BodyState, Environment, Inputs, Output, State, step};
     pub use crate::signals::Signals;
     pub use crate::wind::{ConstantWind, FnWind, WeatherSource, WindParams};

@@ -7,10 +7,11 @@
 //! 1. **Guards** ([`crate::guards`]): a NaN or absurd state resets the velocities and ends the tick;
 //!    a teleport spike is clamped to 600 m/s and 40 rad/s.
 //! 2. **Controls** ([`crate::controls`]): inputs clamped, optionally slew-limited, flap ramp.
-//! 3. **Engines** ([`crate::engine`]): RPM, then thrust along the nose at each mount.
-//! 4. **Environment**: smoothed AGL, air density ([`crate::atmosphere`]).
-//! 5. **Wind** ([`crate::wind`]): the steady wind (read at 2 Hz) plus gusts; airspeed = ground
+//! 3. **Environment**: smoothed AGL, air density ([`crate::atmosphere`]).
+//! 4. **Wind** ([`crate::wind`]): the steady wind (read at 2 Hz) plus gusts; airspeed = ground
 //!    velocity − wind, clamped to 400 m/s for the aerodynamics.
+//! 5. **Engines** ([`crate::engine`], [`crate::propeller`]): RPM, then thrust along the nose at
+//!    each mount; the propeller model also its reaction and gyroscopic torques.
 //! 6. **Airflow and surfaces** ([`crate::aero`]), when the airspeed exceeds [`MIN_AERO_AIRSPEED`]:
 //!    each panel's airflow, its force as an impulse `F·dt` at its world position, plus the Khan &
 //!    Nahon pitching moments.
@@ -18,9 +19,12 @@
 //! 8. **Angular damping** ([`crate::damping`]): the multiplier for the angular velocity.
 //! 9. **Signals** ([`crate::signals`]): computed from this tick's state and sanitized.
 //!
-//! The engines depend only on the controls, so they run right after them, while nothing else is
-//! pending; the wind, the surfaces and the drag do not depend on the engines, so this order gives
-//! the same numbers as running them after the fuselage drag.
+//! The static engines depend only on the controls; the propeller engines also read the air density
+//! and the airspeed along the shaft, so the engines run after the wind. Nothing before them reads
+//! what they write, and nothing after them but the signals and the torque sum, so the static
+//! model's numbers are the same as when it ran right after the controls
+//! (`crates/pfc-core/tests/engine.rs` checks them bit for bit). The propeller's torques join the
+//! Khan & Nahon couples in [`Output::torque_impulse`] after stage 7.
 //!
 //! # Cost
 //!
@@ -49,6 +53,7 @@ use crate::guards;
 use crate::lanes::{LaneFlow, Mat3, TickFrame};
 use crate::math::{self, Quat, Real, Vec3};
 use crate::panel::LANES;
+use crate::propeller::{self, ShaftAir};
 use crate::signals::safe_num;
 use crate::wind::WeatherSource;
 
@@ -118,11 +123,15 @@ pub fn step(
         return;
     };
     let (applied, flap_rad) = shape_controls(def, state, &inputs.controls, tick.dt);
-    let mean_rpm = run_engines(aircraft, state, inputs, &applied, &tick, out);
     let (agl, raw_agl, rho) = environment(def, state, env.agl, &tick, out);
     let air = wind_and_airspeed(def, state, env.weather, raw_agl, &tick, out);
+    let (mean_rpm, engine_torque) =
+        run_engines(aircraft, state, inputs, &applied, &tick, &air, rho, out);
     let (total, torque_body) = surfaces(aircraft, &applied, flap_rad, &tick, &air, rho, out);
     fuselage_drag(aircraft, &tick, &air, rho, total, torque_body, out);
+    if let Some(torque) = engine_torque {
+        out.torque_impulse += torque * tick.dt;
+    }
     angular_damping(def, &tick, air.speed, out);
     update_signals(
         aircraft,
@@ -218,15 +227,21 @@ fn shape_controls(
     (state.applied, math::rad(state.flap_angle_deg))
 }
 
-/// Stage 3, engines: RPM, then thrust along the nose at each mount. Returns the mean RPM.
+/// Stage 5, engines: RPM, then thrust along the nose at each mount. Returns the mean RPM and, for
+/// the propeller model, the torque its engines exert on the airframe (world, N·m): the reaction
+/// −Q_engine along the nose and the gyroscopic H × Ω, each where its switch is on
+/// ([`crate::propeller`]).
+#[allow(clippy::too_many_arguments)]
 fn run_engines(
     aircraft: &Aircraft,
     state: &mut State,
     inputs: &Inputs,
     applied: &ControlInputs,
     tick: &Tick,
+    air: &Air,
+    rho: Real,
     out: &mut Output,
-) -> Real {
+) -> (Real, Option<Vec3>) {
     let def = aircraft.def();
     let cmd = EngineCommand {
         throttle: applied.throttle,
@@ -235,16 +250,46 @@ fn run_engines(
         failed: inputs.failed_engines,
     };
     let dt = tick.dt;
-    let engines = engine::step_engines(
-        &def.engine,
-        &mut state.engines,
-        &cmd,
-        dt,
-        &mut out.engine_thrust,
-    );
-    out.thrust = engines.thrust;
     let rot = &tick.rotation;
     let nose = -rot.matrix().column(2);
+    let (mean_rpm, torque) = match aircraft.propeller() {
+        None => {
+            let engines = engine::step_engines(
+                &def.engine,
+                &mut state.engines,
+                &cmd,
+                dt,
+                &mut out.engine_thrust,
+            );
+            out.thrust = engines.thrust;
+            (engines.mean_rpm, None)
+        }
+        Some(p) => {
+            // The air along the shaft: the nose is the body's −Z.
+            let shaft = ShaftAir {
+                airspeed: -air.body.z,
+                density: rho,
+            };
+            let t = propeller::step_propellers(
+                &def.engine,
+                p,
+                &mut state.engines,
+                &cmd,
+                &shaft,
+                dt,
+                &mut out.engine_thrust,
+            );
+            out.thrust = t.thrust;
+            let mut torque = Vec3::zeros();
+            if p.reaction_torque {
+                torque -= nose * t.engine_torque;
+            }
+            if p.gyroscopic {
+                torque += (nose * t.angular_momentum).cross(&tick.w);
+            }
+            (t.mean_rpm, Some(torque))
+        }
+    };
     let engine_slots = out.impulses[aircraft.panels().len() + 1..].iter_mut();
     for ((mount, t), slot) in aircraft
         .engine_mounts()
@@ -257,10 +302,10 @@ fn run_engines(
             point: tick.position + rot * mount,
         };
     }
-    engines.mean_rpm
+    (mean_rpm, torque)
 }
 
-/// Stage 4, environment: the smoothed AGL and the air density. Returns the smoothed AGL, the raw AGL
+/// Stage 3, environment: the smoothed AGL and the air density. Returns the smoothed AGL, the raw AGL
 /// (m) and the density (kg/m³).
 fn environment(
     def: &AircraftDef,
@@ -284,7 +329,7 @@ fn environment(
     (agl, raw_agl, rho)
 }
 
-/// Stage 5, wind and airspeed: the wind at the aircraft, and airspeed = ground velocity − wind,
+/// Stage 4, wind and airspeed: the wind at the aircraft, and airspeed = ground velocity − wind,
 /// clamped for the aerodynamics.
 fn wind_and_airspeed(
     def: &AircraftDef,

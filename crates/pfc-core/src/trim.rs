@@ -4,7 +4,9 @@
 //!
 //! - the body's pitch attitude θ, which in level flight equals the angle of attack α,
 //! - the pitch input (the elevator),
-//! - the throttle (with the engines at their governed RPM, so the thrust fraction is the throttle),
+//! - the throttle (with the engines at their governed RPM, so the static model's thrust fraction is
+//!   the throttle; a propeller engine at its steady RPM for that throttle, airspeed and density,
+//!   [`crate::propeller::Propeller::steady_rpm`]),
 //!
 //! that zero the three equations of steady level flight at airspeed V, heading 0, calm air:
 //! the net force along the flight path, the net vertical force (lift + thrust·sin θ − weight) and
@@ -148,8 +150,7 @@ fn evaluate(aircraft: &Aircraft, v: Real, alt: Real, x: [Real; 3]) -> Eval {
         angular_velocity: Vec3::zeros(),
     };
     let mut state = State::new(aircraft);
-    let rpm = def.engine.target_rpm(throttle);
-    state.set_engine_rpm(rpm);
+    state.set_engine_rpm(trim_rpm(aircraft, v, alt, alpha, throttle));
     let inputs = Inputs {
         controls: ControlInputs {
             pitch,
@@ -193,6 +194,20 @@ fn evaluate(aircraft: &Aircraft, v: Real, alt: Real, x: [Real; 3]) -> Eval {
     }
 }
 
+/// The engines' RPM at a candidate: the static model's governed RPM, or the propeller's steady RPM
+/// at the airspeed along the shaft (v·cos α, the body pitched by α in level flight), the density of
+/// `alt` and full health.
+fn trim_rpm(aircraft: &Aircraft, v: Real, alt: Real, alpha: Real, throttle: Real) -> Real {
+    let def = aircraft.def();
+    match aircraft.propeller() {
+        None => def.engine.target_rpm(throttle),
+        Some(p) => {
+            let rho = def.atmosphere.density(alt);
+            p.steady_rpm(throttle, v * math::cos(alpha), rho, 1.0)
+        }
+    }
+}
+
 fn solve3(j: [[Real; 3]; 3], r: [Real; 3]) -> Option<[Real; 3]> {
     let m = nalgebra::Matrix3::new(
         j[0][0] as f64,
@@ -233,7 +248,9 @@ pub fn level(aircraft: &Aircraft, airspeed_ms: Real, altitude_m: Real) -> Result
     if !altitude_m.is_finite() {
         return Err(fail("altitude must be finite".into()));
     }
-    if aircraft.engine_count() == 0 || aircraft.def().engine.max_thrust_per_engine <= 0.0 {
+    let static_without_thrust =
+        aircraft.propeller().is_none() && aircraft.def().engine.max_thrust_per_engine <= 0.0;
+    if aircraft.engine_count() == 0 || static_without_thrust {
         return Err(fail(
             "the aircraft has no thrust, so it cannot hold level flight".into(),
         ));
@@ -319,7 +336,7 @@ pub fn level(aircraft: &Aircraft, airspeed_ms: Real, altitude_m: Real) -> Result
         pitch_input: pitch,
         elevator_deg: -pitch * def.max_control_deflection_deg,
         throttle,
-        rpm: def.engine.target_rpm(throttle),
+        rpm: trim_rpm(aircraft, airspeed_ms, altitude_m, alpha, throttle),
         thrust_n: e.thrust,
         drag_n: e.drag,
         lift_n: e.lift,

@@ -97,6 +97,16 @@ pub fn light_aircraft() -> Aircraft {
 /// The aircraft `benches/core_bench.rs` times: eight panels, one full lane batch of the tick (wing,
 /// aileron and a Khan & Nahon elevator, mirrored: 6; a fin and a ventral fin), one engine.
 pub fn eight_panel_aircraft() -> Aircraft {
+    let a = eight_panel_aircraft_def()
+        .validate()
+        .expect("the bench aircraft validates");
+    assert_eq!(a.panels().len(), 8);
+    assert_eq!(a.engine_count(), 1);
+    a
+}
+
+/// [`eight_panel_aircraft`]'s definition, to fly it with another engine model.
+pub fn eight_panel_aircraft_def() -> AircraftDef {
     let fin = |name: &str, y: f32, axis| SurfaceDef {
         name: name.into(),
         position: [0.0, y, 4.6],
@@ -108,7 +118,7 @@ pub fn eight_panel_aircraft() -> Aircraft {
         control_axis: axis,
         ..Default::default()
     };
-    let def = AircraftDef {
+    AircraftDef {
         surfaces: vec![
             SurfaceDef {
                 name: "wing".into(),
@@ -142,11 +152,7 @@ pub fn eight_panel_aircraft() -> Aircraft {
             fin("ventral", -0.4, ControlAxis::None),
         ],
         ..Default::default()
-    };
-    let a = def.validate().expect("the bench aircraft validates");
-    assert_eq!(a.panels().len(), 8);
-    assert_eq!(a.engine_count(), 1);
-    a
+    }
 }
 
 /// One tick of `aircraft` from a fresh state, with the given weather source and AGL.
