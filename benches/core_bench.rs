@@ -1,13 +1,16 @@
-//! Criterion benchmarks of the core: one surface, and one whole tick of an 8-panel aircraft.
+//! Criterion benchmarks of the core: one surface, and one whole tick of an 8-panel aircraft, with
+//! the static engine (`core_tick`) and with the propeller engine (`core_tick_propeller`).
 //!
-//! Targets: `surface_force/*` ≤ 15 ns, `core_tick` ≤ 150 ns. Run with
-//! `cargo bench --bench core_bench -- --warm-up-time 1 --measurement-time 3`.
+//! Targets: `surface_force/*` ≤ 15 ns, `core_tick` ≤ 150 ns, `core_tick_propeller` ≤ 1.3 ×
+//! `core_tick`. Run with `cargo bench --bench core_bench -- --warm-up-time 1 --measurement-time 3`.
 
 use std::hint::black_box;
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use pfc::core::aero::{AeroParams, LiftModel, SurfaceFrame, surface_force};
+use pfc::core::aircraft::Aircraft;
 use pfc::core::controls::ControlInputs;
+use pfc::core::engine::EngineModel;
 use pfc::core::math::{Vec3, rad};
 use pfc::core::model::{BodyState, Environment, Inputs, Output, State, step};
 use pfc::core::wind::ConstantWind;
@@ -46,7 +49,17 @@ fn bench_surface(c: &mut Criterion) {
 }
 
 fn bench_tick(c: &mut Criterion) {
-    let aircraft = common::eight_panel_aircraft();
+    bench_tick_of(c, "core_tick", common::eight_panel_aircraft());
+    let mut def = common::eight_panel_aircraft_def();
+    def.engine.model = EngineModel::Propeller;
+    let propeller = def
+        .validate()
+        .expect("the propeller bench aircraft validates");
+    bench_tick_of(c, "core_tick_propeller", propeller);
+}
+
+/// One tick of `aircraft` in gusty cruise, timed as `name`.
+fn bench_tick_of(c: &mut Criterion, name: &str, aircraft: Aircraft) {
     let mut state = State::new(&aircraft);
     let mut out = Output::new(&aircraft);
     // A nonzero wind, so the gusts are active; read from the source at 2 Hz as in flight.
@@ -68,7 +81,7 @@ fn bench_tick(c: &mut Criterion) {
         ..Default::default()
     };
     let dt = 1.0 / 120.0;
-    c.bench_function("core_tick", |b| {
+    c.bench_function(name, |b| {
         b.iter(|| {
             let mut env = Environment {
                 weather: &mut wind,
@@ -87,6 +100,7 @@ fn bench_tick(c: &mut Criterion) {
         })
     });
     assert!(out.ran && out.wind.norm() > 1.0 && state.signals.airspeed_kmh > 150.0);
+    assert!(state.engines[0].rpm > 0.0, "{name}: the engine turns");
 }
 
 criterion_group!(benches, bench_surface, bench_tick);

@@ -5,13 +5,14 @@
 //!   `SurfaceDef::default()` under `surfaces[].`, `ColliderDef::default()` under `colliders[].`);
 //! - that every serialized field has a row, so a new field without documentation fails;
 //! - the signal table against `pfc_core::signals::SIGNALS` (name, unit, compression);
-//! - the limit table against the named constants.
+//! - the limit tables against the named constants;
+//! - the propeller's CT/CP table against `pfc_core::propeller::PROPELLER_TABLE`.
 
 use std::collections::BTreeMap;
 
 use pfc::core::aircraft::{AircraftDef, ColliderDef, SurfaceDef};
 use pfc::core::signals::{ENGINE_RPM, PROPELLER_ANGLE, SIGNALS, SignalSpec};
-use pfc::core::{aero, guards, model, signals, wind};
+use pfc::core::{aero, guards, model, propeller, signals, wind};
 
 const DOC: &str = include_str!("../docs/reference.md");
 
@@ -191,6 +192,12 @@ fn the_doc_checker_catches_drift() {
     ));
     assert!(!defaults.contains_key("surfaces[].chordd"));
     assert!(defaults.contains_key("engine.mounts") && defaults.contains_key("colliders"));
+    assert!(same(&parse_value("\"static\""), &defaults["engine.model"]));
+    assert!(!same(
+        &parse_value("\"propeller\""),
+        &defaults["engine.model"]
+    ));
+    assert!(same(&parse_value("true"), &defaults["engine.gyroscopic"]));
 }
 
 /// The spec a signal row documents: a built-in signal, or a per-engine template (`…_n`).
@@ -247,6 +254,15 @@ fn limit_table_matches_the_constants() {
             "model::MIN_AERO_AIRSPEED" => model::MIN_AERO_AIRSPEED,
             "aero::MIN_SURFACE_AIRSPEED" => aero::MIN_SURFACE_AIRSPEED,
             "signals::SAFE_NUM_LIMIT" => signals::SAFE_NUM_LIMIT,
+            "propeller::RATED_DENSITY" => propeller::RATED_DENSITY,
+            "propeller::GAGG_FERRAR_OFFSET" => propeller::GAGG_FERRAR_OFFSET,
+            "propeller::J_MAX" => propeller::J_MAX,
+            "propeller::MAX_OVERSPEED_FACTOR" => propeller::MAX_OVERSPEED_FACTOR,
+            "propeller::MIN_PROPELLER_DIAMETER" => propeller::MIN_PROPELLER_DIAMETER,
+            "propeller::MAX_PROPELLER_DIAMETER" => propeller::MAX_PROPELLER_DIAMETER,
+            "propeller::MAX_RATED_POWER" => propeller::MAX_RATED_POWER,
+            "propeller::MIN_ROTOR_INERTIA" => propeller::MIN_ROTOR_INERTIA,
+            "propeller::MAX_ROTOR_INERTIA" => propeller::MAX_ROTOR_INERTIA,
             other => panic!("`{other}` is not a limit this test knows; add it here"),
         };
         assert_eq!(value as f32, actual, "`{name}`");
@@ -257,12 +273,41 @@ fn limit_table_matches_the_constants() {
         "guards::MAX_BODY_SPEED",
         "guards::MAX_ANGULAR_SPEED",
         "guards::MAX_AIRSPEED",
+        "propeller::RATED_DENSITY",
+        "propeller::GAGG_FERRAR_OFFSET",
+        "propeller::J_MAX",
+        "propeller::MAX_OVERSPEED_FACTOR",
+        "propeller::MIN_PROPELLER_DIAMETER",
+        "propeller::MAX_PROPELLER_DIAMETER",
+        "propeller::MAX_RATED_POWER",
+        "propeller::MIN_ROTOR_INERTIA",
+        "propeller::MAX_ROTOR_INERTIA",
     ] {
         assert!(
             seen.contains(&must),
             "`{must}` missing from the limit table"
         );
     }
+}
+
+#[test]
+fn the_propeller_table_matches_the_code() {
+    let rows = tables_with("J");
+    let parse = |cell: &str| -> f32 {
+        code(cell)
+            .parse()
+            .unwrap_or_else(|e| panic!("propeller table cell {cell:?}: {e}"))
+    };
+    let doc: Vec<[f32; 3]> = rows
+        .iter()
+        .map(|r| [parse(&r[0]), parse(&r[1]), parse(&r[2])])
+        .collect();
+    assert_eq!(
+        doc,
+        propeller::PROPELLER_TABLE.to_vec(),
+        "docs/reference.md's propeller table"
+    );
+    assert_eq!(doc.last().unwrap()[0], propeller::J_MAX);
 }
 
 #[test]
