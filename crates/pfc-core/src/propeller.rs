@@ -37,7 +37,9 @@
 //! 1.3.3 wheel on PyPI, whose c172p (`aircraft/c172p/c172p.xml`) mounts it on its `eng_io320`
 //! engine. The file also holds an older pair of tables in comments (CT(0) = 0.068); pfc uses the
 //! active ones. Its tip-Mach corrections (`CT_MACH`, `CP_MACH`) start at a helical tip Mach of
-//! 0.85, which this propeller reaches only above about 2800 rpm at 60 m/s, and are left out.
+//! 0.85, which this propeller reaches only above about 2840 rpm at 60 m/s (0.81 at 2700 rpm and
+//! 64 m/s; 0.86 in a full-throttle dive at 80 m/s and 2836 rpm, where they would take 1.4 % off CT
+//! and add 6 % to CP), and are left out.
 //!
 //! What the table says, and so what the model does:
 //!
@@ -61,11 +63,12 @@
 //! ```
 //!
 //! integrated by linearized implicit Euler: ω' = ω + dt·(Q_engine − Q_prop)/(I + dt·K), with
-//! K = ∂(Q_prop − Q_engine)/∂ω ≥ 0 computed from the table's slope. Where the load stiffens the
-//! shaft (a small inertia, a large dt) the step tends to the equilibrium instead of overshooting
-//! it, so it is stable at any dt; where K < 0 (the table's mirrored half, above J = 1.3, where a
-//! faster shaft absorbs less torque) K is taken as 0 and the step is explicit, as that branch is
-//! itself unstable. The RPM stays in [0, [`MAX_OVERSPEED_FACTOR`]·max_rpm] and finite.
+//! K = ∂(Q_prop − Q_engine)/∂ω computed from the table's slope. Where the load stiffens the shaft
+//! (dt·K ≫ I: a small inertia, a large dt) the step becomes a Newton step toward the equilibrium
+//! instead of an explicit step that would overshoot it ever further, so it is stable at any dt;
+//! where K < 0 (J between 1.2 and 1.6, in the table's mirrored half, where a faster shaft absorbs
+//! less torque) K is taken as 0 and the step is explicit, as an equilibrium there is itself
+//! unstable. The RPM stays in [0, [`MAX_OVERSPEED_FACTOR`]·max_rpm] and finite.
 //!
 //! A failed engine and every engine of a destroyed aircraft give no torque: the propeller keeps
 //! turning on its own inertia against the air's torque, keeps making the table's thrust (positive

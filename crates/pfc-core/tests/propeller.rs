@@ -671,3 +671,58 @@ fn trim_holds_a_propeller_engine_at_its_steady_rpm() {
         "thrust·cos α = drag",
     );
 }
+
+#[test]
+fn a_stiff_shaft_stays_bounded_and_settles() {
+    use pfc_core::propeller::{MAX_OVERSPEED_FACTOR, MIN_ROTOR_INERTIA};
+    // The lightest rotor: at 2169 rpm K = 2·Q_r/ω ≈ 3.7 N·m·s, so dt·K/I ≈ 310 at 1/120 s, where an
+    // explicit step diverges once dt·K/I > 2.
+    let def = EngineDef {
+        inertia: MIN_ROTOR_INERTIA,
+        ..prop_def()
+    };
+    let p = Propeller::new(&def);
+    let steady = p.steady_rpm(1.0, 0.0, RHO0, 1.0);
+    let mut e = [EngineState {
+        rpm: 800.0,
+        propeller_angle_deg: 0.0,
+    }];
+    let air = ShaftAir {
+        airspeed: 0.0,
+        density: RHO0,
+    };
+    for _ in 0..10 {
+        step_propellers(&def, &p, &mut e, &command(1.0), &air, DT, &mut [0.0]);
+        assert!(
+            e[0].rpm.is_finite() && (0.0..=MAX_OVERSPEED_FACTOR * 2700.0).contains(&e[0].rpm),
+            "{}",
+            e[0].rpm
+        );
+    }
+    assert_close(e[0].rpm, steady, 1e-3 * steady, "settled within 10 ticks");
+    // A 10 s step of the default rotor, from rest and from the overspeed limit.
+    let p = Propeller::new(&prop_def());
+    for rpm in [0.0, MAX_OVERSPEED_FACTOR * 2700.0] {
+        let mut e = [EngineState {
+            rpm,
+            propeller_angle_deg: 0.0,
+        }];
+        for _ in 0..5 {
+            step_propellers(
+                &prop_def(),
+                &p,
+                &mut e,
+                &command(1.0),
+                &air,
+                10.0,
+                &mut [0.0],
+            );
+        }
+        assert_close(
+            e[0].rpm,
+            steady,
+            1e-2 * steady,
+            "within 1 % after five 10 s steps",
+        );
+    }
+}

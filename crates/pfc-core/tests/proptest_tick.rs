@@ -1,10 +1,12 @@
-//! Property test: for any definition that validates and any body state, finite or not, the tick
-//! never panics and never hands a non-finite number to the physics engine or to a gauge.
+//! Property test: for any definition that validates (either engine model) and any body state,
+//! finite or not, the tick never panics and never hands a non-finite number to the physics engine
+//! or to a gauge.
 
 use pfc_core::aero::LiftModel;
 use pfc_core::aircraft::{AircraftDef, AirflowMode, SurfaceDef};
 use pfc_core::atmosphere::AtmosphereModel;
 use pfc_core::controls::{ControlAxis, ControlInputs};
+use pfc_core::engine::EngineModel;
 use pfc_core::math::{Quat, Real, Vec3};
 use pfc_core::model::{BodyState, Environment, Inputs, Output, State, step};
 use pfc_core::wind::ConstantWind;
@@ -116,7 +118,13 @@ fn surface() -> impl Strategy<Value = SurfaceDef> {
 fn definition() -> impl Strategy<Value = AircraftDef> {
     (
         prop::collection::vec(surface(), 0..6),
-        (0usize..4, any::<bool>(), tame_vec(6.0)),
+        (
+            0usize..4,
+            any::<bool>(),
+            tame_vec(6.0),
+            any::<bool>(),
+            1.0e-4..10.0f32,
+        ),
         (any::<bool>(), any::<bool>(), any::<bool>(), any::<bool>()),
         (0.0..45.0f32, 0.0..3.0f32, 0.0..5.0f32, tame_vec(1.0)),
         (
@@ -130,7 +138,7 @@ fn definition() -> impl Strategy<Value = AircraftDef> {
         .prop_map(
             |(
                 surfaces,
-                (engines, mounted, mount),
+                (engines, mounted, mount, propeller, inertia),
                 (per_surface, isa, flaps, shaper),
                 (max_def, cda, damping, com),
                 (scale, surface_fraction, gradient_height, gusts, vertical),
@@ -140,6 +148,10 @@ fn definition() -> impl Strategy<Value = AircraftDef> {
                     ..Default::default()
                 };
                 def.engine.num_engines = engines;
+                if propeller {
+                    def.engine.model = EngineModel::Propeller;
+                    def.engine.inertia = inertia;
+                }
                 if mounted {
                     def.engine.mounts = (0..engines)
                         .map(|i| (mount * (i as Real - 1.5)).into())
@@ -244,6 +256,14 @@ fn check(out: &Output, state: &State) -> Result<(), TestCaseError> {
     prop_assert!(finite(&out.aero_force), "aero force {:?}", out.aero_force);
     prop_assert!(out.thrust.is_finite() && out.damping_multiplier.is_finite());
     prop_assert!(out.engine_thrust.iter().all(|t| t.is_finite()));
+    prop_assert!(
+        state
+            .engines
+            .iter()
+            .all(|e| e.rpm.is_finite() && e.rpm >= 0.0),
+        "rpm {:?}",
+        state.engines
+    );
     let mut bad = None;
     state.signals.for_each(|spec, n, v| {
         if !v.is_finite() {
