@@ -11,7 +11,8 @@
 //! 4. **Wind** ([`crate::wind`]): the steady wind (read at 2 Hz) plus gusts; airspeed = ground
 //!    velocity − wind, clamped to 400 m/s for the aerodynamics.
 //! 5. **Engines** ([`crate::engine`], [`crate::propeller`]): RPM, then thrust along the nose at
-//!    each mount; the propeller model also its reaction and gyroscopic torques.
+//!    each mount; the propeller model takes the thrust and its reaction and gyroscopic torques at
+//!    the RPM the tick starts with, then steps the RPM.
 //! 6. **Airflow and surfaces** ([`crate::aero`]), when the airspeed exceeds [`MIN_AERO_AIRSPEED`]:
 //!    each panel's airflow, its force as an impulse `F·dt` at its world position, plus the Khan &
 //!    Nahon pitching moments.

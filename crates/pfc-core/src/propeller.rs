@@ -70,6 +70,9 @@
 //! less torque) K is taken as 0 and the step is explicit, as an equilibrium there is itself
 //! unstable. The RPM stays in [0, [`MAX_OVERSPEED_FACTOR`]·max_rpm] and finite.
 //!
+//! Each tick takes the thrust and the torques at the RPM it starts with, as the aerodynamics take
+//! the forces of the body state it starts with, and then steps the RPM.
+//!
 //! A failed engine and every engine of a destroyed aircraft give no torque: the propeller keeps
 //! turning on its own inertia against the air's torque, keeps making the table's thrust (positive
 //! at low J, drag above J ≈ 1.17), and coasts down.
@@ -168,6 +171,25 @@ const STEADY_BISECTIONS: u32 = 30;
 const TAU: Real = core::f32::consts::TAU;
 /// rev/min to rad/s.
 const RPM_TO_RAD_S: Real = TAU / 60.0;
+/// rad/s to rev/min.
+const RAD_S_TO_RPM: Real = 60.0 / TAU;
+/// 1/[`RATED_DENSITY`] and 1/(1 − [`GAGG_FERRAR_OFFSET`]), so that the tick's lapse multiplies.
+const INV_RATED_DENSITY: Real = 1.0 / RATED_DENSITY;
+const GAGG_FERRAR_SCALE: Real = 1.0 / (1.0 - GAGG_FERRAR_OFFSET);
+
+/// The slopes dCT/dJ and dCP/dJ of each segment of [`PROPELLER_TABLE`], computed once, at compile
+/// time, so that the tick's lookup does not divide.
+const TABLE_SLOPES: [[Real; 2]; PROPELLER_TABLE.len() - 1] = {
+    let mut out = [[0.0; 2]; PROPELLER_TABLE.len() - 1];
+    let mut i = 0;
+    while i < out.len() {
+        let ([j0, ct0, cp0], [j1, ct1, cp1]) = (PROPELLER_TABLE[i], PROPELLER_TABLE[i + 1]);
+        let inv = 1.0 / (j1 - j0);
+        out[i] = [(ct1 - ct0) * inv, (cp1 - cp0) * inv];
+        i += 1;
+    }
+    out
+};
 
 /// CT, CP and dCP/dJ at `j` ≥ 0, interpolated linearly in [`PROPELLER_TABLE`] (held at J_MAX).
 pub fn coefficients(j: Real) -> (Real, Real, Real) {
@@ -178,17 +200,15 @@ pub fn coefficients(j: Real) -> (Real, Real, Real) {
         PROPELLER_TABLE.len() - 2
     };
     let [j0, ct0, cp0] = PROPELLER_TABLE[i];
-    let [j1, ct1, cp1] = PROPELLER_TABLE[i + 1];
-    let inv = 1.0 / (j1 - j0);
-    let (sct, scp) = ((ct1 - ct0) * inv, (cp1 - cp0) * inv);
+    let [sct, scp] = TABLE_SLOPES[i];
     (ct0 + (j - j0) * sct, cp0 + (j - j0) * scp, scp)
 }
 
 /// Gagg–Ferrar's power lapse P/P₀ = (σ − 0.117)/0.883 at density `rho` (σ = ρ/[`RATED_DENSITY`]),
 /// never below 0.
 pub fn density_lapse(rho: Real) -> Real {
-    let sigma = rho / RATED_DENSITY;
-    let l = (sigma - GAGG_FERRAR_OFFSET) / (1.0 - GAGG_FERRAR_OFFSET);
+    let sigma = rho * INV_RATED_DENSITY;
+    let l = (sigma - GAGG_FERRAR_OFFSET) * GAGG_FERRAR_SCALE;
     if l > 0.0 { l } else { 0.0 }
 }
 
@@ -334,11 +354,11 @@ impl Propeller {
         }
     }
 
-    /// One implicit step of the shaft: ω after `dt` s from `omega` rad/s with the engine's torque
-    /// `scale` (m·L·health_mul), in [0, max_omega] (module docs).
-    fn step_omega(&self, omega: Real, scale: Real, v: Real, rho: Real, dt: Real) -> Real {
-        let (qe, dqe) = self.engine_torque_scaled(omega, scale);
-        let l = self.loads(omega, v, rho);
+    /// One implicit step of the shaft: ω after `dt` s from `omega` rad/s, where the engine gives
+    /// `engine` (torque and slope, [`Propeller::engine_torque`]) and the propeller takes `l`; in
+    /// [0, max_omega] (module docs).
+    fn step_omega(&self, omega: Real, engine: (Real, Real), l: &PropellerLoads, dt: Real) -> Real {
+        let (qe, dqe) = engine;
         let k = l.torque_slope - dqe;
         let k = if k > 0.0 { k } else { 0.0 };
         let w = omega + dt * (qe - l.torque) / (self.inertia + dt * k);
@@ -365,7 +385,7 @@ impl Propeller {
         let step = self.max_omega / STEADY_SCAN_STEPS as Real;
         let mut hi = self.max_omega;
         if surplus(hi) >= 0.0 {
-            return hi / RPM_TO_RAD_S;
+            return hi * RAD_S_TO_RPM;
         }
         let mut lo = hi;
         while surplus(lo) < 0.0 {
@@ -383,7 +403,7 @@ impl Propeller {
                 hi = mid;
             }
         }
-        0.5 * (lo + hi) / RPM_TO_RAD_S
+        0.5 * (lo + hi) * RAD_S_TO_RPM
     }
 }
 
@@ -392,20 +412,21 @@ impl Propeller {
 pub struct PropellerTick {
     /// Total thrust of all engines, N.
     pub thrust: Real,
-    /// Mean RPM over the engines, rev/min (0 without engines).
+    /// Mean RPM over the engines after the step, rev/min (0 without engines).
     pub mean_rpm: Real,
-    /// Sum of the engines' shaft torques Q_engine, N·m (the airframe feels its negative along the
-    /// nose).
+    /// Sum of the engines' shaft torques Q_engine at the tick's start, N·m (the airframe feels
+    /// its negative along the nose).
     pub engine_torque: Real,
-    /// Sum of the propellers' torques Q_prop, N·m.
+    /// Sum of the propellers' torques Q_prop at the tick's start, N·m.
     pub propeller_torque: Real,
-    /// Sum of the rotors' angular momenta I·ω along the nose, N·m·s.
+    /// Sum of the rotors' angular momenta I·ω along the nose at the tick's start, N·m·s.
     pub angular_momentum: Real,
 }
 
 /// Advance every propeller engine by `dt` seconds in the air `air` and return each engine's
 /// thrust, N, through `thrust_out` (one slot per engine). `def` gives the health multiplier; `p`
-/// is its [`Propeller`]. The thrust and torques are those at the new RPM.
+/// is its [`Propeller`]. The thrust and the torques are those at the RPM the tick starts with, as
+/// the aerodynamic forces are those of the body state it starts with; then the RPM steps.
 pub fn step_propellers(
     def: &EngineDef,
     p: &Propeller,
@@ -423,17 +444,18 @@ pub fn step_propellers(
     for (i, (e, t)) in engines.iter_mut().zip(thrust_out.iter_mut()).enumerate() {
         let out = cmd.destroyed || (i < MAX_ENGINES && cmd.failed & (1u32 << i) != 0);
         let scale = if out { 0.0 } else { running };
-        let omega = p.step_omega(e.rpm * RPM_TO_RAD_S, scale, v, rho, dt);
-        e.rpm = omega / RPM_TO_RAD_S;
+        let omega = e.rpm * RPM_TO_RAD_S;
+        let engine = p.engine_torque_scaled(omega, scale);
         let loads = p.loads(omega, v, rho);
         *t = loads.thrust;
-        e.propeller_angle_deg =
-            math::wrap_360(e.propeller_angle_deg + e.rpm * crate::engine::RPM_TO_DEG_PER_S * dt);
         tick.thrust += loads.thrust;
-        tick.mean_rpm += e.rpm;
-        tick.engine_torque += p.engine_torque_scaled(omega, scale).0;
+        tick.engine_torque += engine.0;
         tick.propeller_torque += loads.torque;
         tick.angular_momentum += p.inertia * omega;
+        e.rpm = p.step_omega(omega, engine, &loads, dt) * RAD_S_TO_RPM;
+        e.propeller_angle_deg =
+            math::wrap_360(e.propeller_angle_deg + e.rpm * crate::engine::RPM_TO_DEG_PER_S * dt);
+        tick.mean_rpm += e.rpm;
     }
     if !engines.is_empty() {
         tick.mean_rpm /= engines.len() as Real;

@@ -198,7 +198,8 @@ impl State {
 pub struct Output {
     /// One impulse per panel, then the fuselage drag, then one per engine. Zero where nothing acts.
     pub impulses: Vec<Impulse>,
-    /// Sum of the pitching-moment couples times dt, N·m·s, world frame.
+    /// Sum of the pure couples times dt, N·m·s, world frame: the Khan & Nahon pitching moments
+    /// and, with the propeller engine model, its reaction and gyroscopic torques.
     pub torque_impulse: Vec3,
     /// The guarded linear velocity, m/s: write it back when `guard.velocity_changed()`.
     pub linear_velocity: Vec3,

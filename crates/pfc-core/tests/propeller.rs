@@ -249,7 +249,8 @@ fn spool_up_from_idle_follows_the_inertia() {
 
 /// A propeller aircraft with no panels, flying level along −Z at 50 m/s, 1000 m up (linear
 /// atmosphere: ρ = 1.125 kg/m³), its engine at `rpm`; one tick at full throttle. Returns the
-/// engine's new RPM and the pure torque on the airframe in the body frame, N·m.
+/// engine's new RPM and the pure torque on the airframe in the body frame, N·m, which is that of
+/// the RPM the tick started with.
 fn airframe_torque(def: EngineDef, rpm: Real, orientation: Quat, omega_body: Vec3) -> (Real, Vec3) {
     let a = AircraftDef {
         engine: def,
@@ -334,14 +335,13 @@ fn the_gyroscopic_torque_is_h_cross_omega() {
         Quat::identity(),
         Quat::from_axis_angle(&Vec3::y_axis(), 1.0) * Quat::from_axis_angle(&Vec3::x_axis(), 0.2),
     ] {
-        let (rpm, torque) = airframe_torque(def.clone(), 2500.0, q, pitch_up);
+        let (_, torque) = airframe_torque(def.clone(), 2500.0, q, pitch_up);
         // H = I·ω along the nose (−Z); the airframe feels H × Ω = −(Ω × H).
-        let h = Vec3::new(0.0, 0.0, -2.4 * rad_s(rpm));
+        let h = Vec3::new(0.0, 0.0, -2.4 * rad_s(2500.0));
         assert_vec_close(torque, h.cross(&pitch_up), 0.01, "H × Ω");
         assert_vec_close(torque, -pitch_up.cross(&h), 0.01, "−(Ω × H)");
-        // 2.4·261.8·0.5 = 314 N·m about −Y: the nose yaws right as it pitches up.
-        assert_close(torque.y, -2.4 * rad_s(rpm) * 0.5, 0.01, "yaw right");
-        assert_close(torque.y, -314.2, 0.5, "by hand");
+        // 2.4·261.80·0.5 = 314.16 N·m about −Y: the nose yaws right as it pitches up.
+        assert_close(torque.y, -314.16, 0.01, "yaw right, by hand");
     }
 }
 
@@ -380,15 +380,19 @@ fn a_destroyed_engine_coasts_to_a_stop_and_drags() {
         destroyed: true,
         ..command(1.0)
     };
-    let (e, t, thrust) = run(&prop_def(), &cmd, 50.0, RHO0, 2500.0, 1.0);
+    let (e, t, _) = run(&prop_def(), &cmd, 50.0, RHO0, 2500.0, 1.0);
     assert_eq!(t.engine_torque, 0.0, "no engine torque");
     assert!(e.rpm < 2500.0 && e.rpm > 1000.0, "coasting: {}", e.rpm);
     let p = Propeller::new(&prop_def());
-    assert_eq!(
-        thrust,
-        p.loads(rad_s(e.rpm), 50.0, RHO0).thrust,
-        "the table's thrust"
-    );
+    let (mut one, mut thrust) = ([e], [0.0]);
+    let air = ShaftAir {
+        airspeed: 50.0,
+        density: RHO0,
+    };
+    step_propellers(&prop_def(), &p, &mut one, &cmd, &air, DT, &mut thrust);
+    let expected = p.loads(rad_s(e.rpm), 50.0, RHO0).thrust;
+    assert_eq!(thrust[0], expected, "the table's thrust at the tick's RPM");
+    assert!(one[0].rpm < e.rpm, "still slowing");
     // CP > 0 at every J: the air brakes the shaft until it stops; then the blades are a drag
     // CT(5)/25·ρV²D² = −0.073/25·1.225·2500·3.629 = −32.45 N.
     let (e, _, thrust) = run(&prop_def(), &cmd, 50.0, RHO0, 2500.0, 180.0);
@@ -462,7 +466,7 @@ fn the_tick_reads_the_airspeed_along_the_shaft() {
         "about 50·cos 10° (gusts)",
     );
     let p = a.propeller().unwrap();
-    let expected = p.loads(rad_s(state.engines[0].rpm), v_shaft, out.density);
+    let expected = p.loads(rad_s(2400.0), v_shaft, out.density);
     assert_close(out.thrust, expected.thrust, 0.01, "thrust at V·cos α");
     let j = out.impulses[1];
     assert_vec_close(

@@ -12,8 +12,9 @@
 //! 4. **Surfaces**: each panel's impulse `F·dt` (N·s) with `apply_impulse_at_point` at the panel's
 //!    world position, so a tail pitches and a wingtip rolls.
 //! 5. **Fuselage drag** at the centre of mass and **thrust** at each engine's mount (the centre of
-//!    mass where none is given), also with `apply_impulse_at_point`; then the Khan & Nahon pitching
-//!    couples with `apply_torque_impulse`.
+//!    mass where none is given), also with `apply_impulse_at_point`; then the pure couples (the
+//!    Khan & Nahon pitching moments, a propeller engine's reaction and gyroscopic torques) with
+//!    `apply_torque_impulse`.
 //! 6. **Angular damping**: the body's angular velocity is multiplied by the core's damping factor.
 //! 7. **Signals** are published in [`FlightBody::signals`].
 //!
