@@ -99,8 +99,9 @@
 //! at full throttle the shaft obeys I·dω/dt = Q_r − cω², whose solution is a tanh with time
 //! constant τ = I·ω_s/Q_r = 1.29 s: it reaches 90 % of 2169 rpm after
 //! τ·(atanh 0.9 − atanh(800/2169)) = 1.40 s. At full throttle the steady RPM rises with the
-//! airspeed: 2511 at 50 m/s, 2836 at 80 m/s. Idling at 70 m/s the propeller turns at 916 rpm
-//! (J = 2.41) and drags 274 N.
+//! airspeed: 2511 at 50 m/s, 2836 at 80 m/s (the `RPM` signal, RPM/max_rpm, then reads 1.05; its
+//! Range01 wire encoding sends 1). Idling at 70 m/s the propeller turns at 916 rpm (J = 2.41) and
+//! drags 274 N.
 
 use crate::engine::{EngineCommand, EngineDef, EngineModel, EngineState, MAX_ENGINES};
 use crate::math::{self, Real};
