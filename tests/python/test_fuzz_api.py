@@ -522,7 +522,7 @@ def runs_long_seconds(v: object, limit: float) -> bool:
         s = float(v)  # type: ignore[arg-type]
     except Exception:  # noqa: BLE001
         return False
-    return math.isfinite(s) and limit < s <= F32_MAX
+    return math.isfinite(s) and limit < s
 
 
 #: Simulated seconds a `run` may take in-process (longer finite ones are Ctrl-C material).
