@@ -113,5 +113,17 @@ fn a_broken_file_names_the_file_the_field_and_the_reason() {
     // A file that is not there.
     let e = presets::load_file(dir.join("missing.toml")).unwrap_err();
     assert!(matches!(e, Error::Io { .. }), "{e:?}");
+
+    // A file one byte over the cap is refused before it is parsed (and an endless one, such as
+    // /dev/zero, stops there instead of filling memory).
+    let big = dir.join("big.toml");
+    let len = presets::MAX_DEFINITION_FILE_BYTES as usize + 1;
+    std::fs::write(&big, " ".repeat(len)).unwrap();
+    let e = presets::load_file(&big).unwrap_err();
+    assert!(
+        e.to_string()
+            .ends_with("longer than 4194304 bytes (MAX_DEFINITION_FILE_BYTES), not an aircraft file"),
+        "{e}"
+    );
     std::fs::remove_dir_all(&dir).ok();
 }

@@ -825,3 +825,17 @@ def test_gym_action_of_the_wrong_shape_is_refused_by_name() -> None:
         )
         assert e.value.argument == "action"
     assert env.sim.time == t
+
+
+# 14. An endless or huge aircraft file ----------------------------------------------------------
+
+
+def test_an_endless_aircraft_file_is_refused_after_the_cap() -> None:
+    # /dev/zero never ends: the read stops one byte past 4 MiB instead of filling memory.
+    with pytest.raises(pfc.AircraftFileError) as e:
+        pfc.Sim("/dev/zero")
+    assert str(e.value) == (
+        "aircraft: cannot read '/dev/zero': longer than 4194304 bytes "
+        "(MAX_DEFINITION_FILE_BYTES), not an aircraft file"
+    )
+    assert e.value.file == "/dev/zero"

@@ -55,6 +55,6 @@ def test_the_soak_reports_an_exception_and_stops() -> None:
     r = s.run(steps=400, log=lambda _: None)
     assert r.steps == 0 and not r.ok
     assert r.failures[0].startswith(
-        "step 0: a step raised ArgumentError: controls: the controls array cannot be written"
+        "step 0: a step raised ArgumentError: controls: the Fleet cannot write its controls array"
     ), r.failures
     assert r.failures[0].endswith("; the soak stopped there")

@@ -228,7 +228,7 @@ pub(crate) fn from_toml_text(text: &str, file: Option<&str>) -> Result<AircraftD
 
 fn from_file(path: PathBuf) -> Result<AircraftDef> {
     let shown = path.display().to_string();
-    let text = std::fs::read_to_string(&path).map_err(|e| Error::File {
+    let text = pfc_rapier::presets::read_definition_file(&path).map_err(|e| Error::File {
         argument: "aircraft".into(),
         filename: shown.clone(),
         reason: e.to_string(),

@@ -23,6 +23,7 @@
 //! # Ok::<(), pfc_rapier::Error>(())
 //! ```
 
+use std::io::Read;
 use std::path::Path;
 
 use pfc_core::aircraft::{Aircraft, AircraftDef};
@@ -92,10 +93,34 @@ pub fn load(name: &str) -> Result<Aircraft, Error> {
     preset(name).map(|(_, a)| a)
 }
 
+/// Largest aircraft file read, bytes (4 MiB). The presets are under 10 kB, and a definition at
+/// every list limit of `validate` stays well under this; the cap keeps a path such as
+/// `/dev/zero` or a mistaken multi-gigabyte file from filling memory before parsing starts.
+pub const MAX_DEFINITION_FILE_BYTES: u64 = 4 << 20;
+
+/// The text of an aircraft file, refused with [`std::io::ErrorKind::InvalidData`] when it is
+/// longer than [`MAX_DEFINITION_FILE_BYTES`] (read at most one byte past the cap, so an endless
+/// file ends the read too) or not UTF-8.
+pub fn read_definition_file(path: &Path) -> std::io::Result<String> {
+    let mut text = String::new();
+    std::fs::File::open(path)?
+        .take(MAX_DEFINITION_FILE_BYTES + 1)
+        .read_to_string(&mut text)?;
+    if text.len() as u64 > MAX_DEFINITION_FILE_BYTES {
+        return Err(std::io::Error::new(
+            std::io::ErrorKind::InvalidData,
+            format!(
+                "longer than {MAX_DEFINITION_FILE_BYTES} bytes (MAX_DEFINITION_FILE_BYTES), not an aircraft file"
+            ),
+        ));
+    }
+    Ok(text)
+}
+
 /// A definition from a TOML file, validated. Errors name the file's path.
 pub fn load_file(path: impl AsRef<Path>) -> Result<Aircraft, Error> {
     let path = path.as_ref();
-    let text = std::fs::read_to_string(path).map_err(|e| Error::Io {
+    let text = read_definition_file(path).map_err(|e| Error::Io {
         path: path.to_path_buf(),
         message: e.to_string(),
     })?;
