@@ -121,8 +121,9 @@ fn a_broken_file_names_the_file_the_field_and_the_reason() {
     std::fs::write(&big, " ".repeat(len)).unwrap();
     let e = presets::load_file(&big).unwrap_err();
     assert!(
-        e.to_string()
-            .ends_with("longer than 4194304 bytes (MAX_DEFINITION_FILE_BYTES), not an aircraft file"),
+        e.to_string().ends_with(
+            "longer than 4194304 bytes (MAX_DEFINITION_FILE_BYTES), not an aircraft file"
+        ),
         "{e}"
     );
     std::fs::remove_dir_all(&dir).ok();
