@@ -45,7 +45,7 @@ class Health(TypedDict):
     """``Sim.get_health()``: the damage inputs of one aircraft."""
 
     hull: float  # hull health, 0 (wrecked) to 1 (undamaged); scales thrust, dimensionless
-    destroyed: bool  # destroyed: no thrust, RPM 0
+    destroyed: bool  # destroyed: no thrust (static engines: RPM 0; propellers coast down)
     failed_engines: List[int]  # the failed engines' numbers, 1..n as in ``EngineRPM_n``
 
 
