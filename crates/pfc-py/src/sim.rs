@@ -384,8 +384,9 @@ impl Sim {
         Self::get_controls(slf, 0)
     }
 
-    /// Set hull health (0..1, scales thrust), destroyed (no thrust; a static engine's RPM snaps to 0, a propeller coasts down) and the failed engines
-    /// (numbers 1..n, as in `EngineRPM_n`); omitted ones keep their value.
+    /// Set hull health (0..1, scales thrust), destroyed (no thrust; a static engine's RPM snaps
+    /// to 0, a propeller coasts down) and the failed engines (numbers 1..n, as in
+    /// `EngineRPM_n`); omitted ones keep their value.
     #[pyo3(signature = (*, hull=None, destroyed=None, failed_engines=None, aircraft=0))]
     fn set_health(
         slf: &Bound<'_, Self>,
