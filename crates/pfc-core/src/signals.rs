@@ -44,6 +44,8 @@ pub const SAFE_HEADING_MAX_DEG: Real = 361.0;
 pub const WIRE_VERSION: u8 = 1;
 /// Quantization steps of a 16-bit wire value.
 const U16_STEPS: Real = 65535.0;
+/// Steps of a full turn in a 16-bit `RotDeg` value (360° wraps to 0).
+const ROT_DEG_STEPS: f64 = 65536.0;
 
 /// The physical unit of a signal.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -219,12 +221,23 @@ impl SignalSpec {
     pub fn encode(&self, value: Real, out: &mut Vec<u8>) {
         match self.compression {
             Compression::None => out.extend_from_slice(&value.to_le_bytes()),
+            // Both quantize in f64, where the nearest step is found exactly: in f32 the product
+            // (and the wrap of a negative angle, x + 360°) round, and a value just short of a half
+            // step could land one step too far, beyond `resolution()` (found by the fuzzer).
             Compression::Range01 => {
-                let q = math::clamp(safe_num(value), 0.0, 1.0) * U16_STEPS + 0.5;
+                // x·65535 is exact in f64 (24 + 16 bits), so is the added half.
+                let x = f64::from(math::clamp(safe_num(value), 0.0, 1.0));
+                let q = x * f64::from(U16_STEPS) + 0.5;
                 out.extend_from_slice(&(q as u16).to_le_bytes());
             }
             Compression::RotDeg => {
-                let q = math::wrap_360(safe_num(value)) / 360.0 * 65536.0 + 0.5;
+                // `%` is exact; the wrap of a negative angle and the scaling round by about
+                // 10⁻¹¹ of a step, far less than any f32 angle lies from a half step.
+                let mut d = f64::from(safe_num(value)) % 360.0;
+                if d < 0.0 {
+                    d += 360.0;
+                }
+                let q = d * (ROT_DEG_STEPS / 360.0) + 0.5;
                 out.extend_from_slice(&((q as u32 & 0xFFFF) as u16).to_le_bytes());
             }
             Compression::Local => {}

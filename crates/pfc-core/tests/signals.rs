@@ -7,8 +7,9 @@ use pfc_core::controls::ControlInputs;
 use pfc_core::math::{Quat, Real, Vec3, rad};
 use pfc_core::model::{BodyState, Environment, Inputs, Output, State, step};
 use pfc_core::signals::{
-    self, AILERON_ANGLE, AIRSPEED, Compression, ELEVATOR_ANGLE, ENGINE_RPM, RPM, SIGNALS,
-    SignalError, SignalSpec, Signals, THROTTLE, Unit, safe_attitude, safe_heading, safe_num,
+    self, AILERON_ANGLE, AIRSPEED, Compression, ELEVATOR_ANGLE, ENGINE_RPM, RPM, RUDDER_ANGLE,
+    SIGNALS, SignalError, SignalSpec, Signals, THROTTLE, Unit, safe_attitude, safe_heading,
+    safe_num,
 };
 use pfc_core::wind::ConstantWind;
 
@@ -280,6 +281,26 @@ fn rot_deg_angles_wrap_and_come_back() {
         let y = round_trip(&AILERON_ANGLE, x);
         assert!((y - back).abs() <= res + 1e-4, "{x}° came back as {y}°");
     }
+}
+
+/// Values just short of a half step went one step too far when the encoder quantized in f32, an
+/// error beyond `resolution()` (found by the fuzzer, fuzz/regressions/signal_decode/).
+#[test]
+fn values_just_short_of_a_half_step_go_to_the_nearest_step() {
+    // 0.93939877 · 65535 = 61563.498: step 61563, not 61564 (f32 rounded the product to 61563.5).
+    let x = Real::from_bits(0x3f70_7c70);
+    let y = round_trip(&RPM, x);
+    assert_eq!(y, 61563.0 / 65535.0);
+    assert!((y - x).abs() <= RPM.resolution(), "{x} came back as {y}");
+    // −0.00824585° is −1.5011 steps of 360°/65536: step −2, −0.010986328125° (the f32 wrap to
+    // 359.99176° rounded it to step −1).
+    let x = Real::from_bits(0xbc07_199a);
+    let y = round_trip(&RUDDER_ANGLE, x);
+    assert_eq!(y, -2.0 * 360.0 / 65536.0);
+    assert!(
+        (y - x).abs() <= RUDDER_ANGLE.resolution(),
+        "{x}° came back as {y}°"
+    );
 }
 
 #[test]
