@@ -5,7 +5,8 @@
 //! [`step`] runs these stages, in this order, every tick, one private function each:
 //!
 //! 1. **Guards** ([`crate::guards`]): a NaN or absurd state resets the velocities and ends the tick;
-//!    a teleport spike is clamped to 600 m/s and 40 rad/s.
+//!    a teleport spike is clamped to 600 m/s and 40 rad/s; `dt` is made safe (0 when NaN or
+//!    negative, at most [`MAX_TICK_DT`]).
 //! 2. **Controls** ([`crate::controls`]): inputs clamped, optionally slew-limited, flap ramp.
 //! 3. **Engines** ([`crate::engine`]): RPM, then thrust along the nose at each mount.
 //! 4. **Environment**: smoothed AGL, air density ([`crate::atmosphere`]).
@@ -53,8 +54,8 @@ use crate::signals::safe_num;
 use crate::wind::WeatherSource;
 
 pub use crate::state::{
-    BodyState, Environment, G_LOAD_SMOOTHING, GRAVITY, Impulse, Inputs, MIN_AERO_AIRSPEED,
-    MS_TO_KMH, Output, RPM_TO_DEG_PER_S, State, SurfaceDebug,
+    BodyState, Environment, G_LOAD_SMOOTHING, GRAVITY, Impulse, Inputs, MAX_TICK_DT,
+    MIN_AERO_AIRSPEED, MS_TO_KMH, Output, RPM_TO_DEG_PER_S, State, SurfaceDebug,
 };
 
 /// Recompute `state`'s signals for the body state `body` (after a teleport or a trim) without
@@ -82,7 +83,8 @@ pub fn refresh_signals(
     state.signals = copy.signals;
 }
 
-/// Run the flight model for one tick of `dt` seconds. See the [module docs](self) for the order.
+/// Run the flight model for one tick of `dt` seconds (a NaN or negative `dt` counts as 0, one
+/// above [`MAX_TICK_DT`] as that). See the [module docs](self) for the order.
 ///
 /// `out` must come from [`Output::new`] for the same aircraft; `state` from [`State::new`].
 ///
@@ -151,7 +153,7 @@ struct Tick {
     rotation: nalgebra::Rotation3<Real>,
     /// World position of the body origin, m.
     position: Vec3,
-    /// Tick length, s (0 for a NaN or negative `dt`).
+    /// Tick length, s (0 for a NaN or negative `dt`, at most [`MAX_TICK_DT`]).
     dt: Real,
 }
 
@@ -190,7 +192,11 @@ fn guard(state: &mut State, body: &BodyState, dt: Real, out: &mut Output) -> Opt
     };
     out.ran = true;
     out.orientation = q;
-    let dt = if dt.is_finite() && dt > 0.0 { dt } else { 0.0 };
+    let dt = if dt.is_finite() && dt > 0.0 {
+        dt.min(MAX_TICK_DT)
+    } else {
+        0.0
+    };
     state.time += dt;
     Some(Tick {
         v,

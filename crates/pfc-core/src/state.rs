@@ -14,6 +14,12 @@ use crate::wind::{WeatherSource, WindState};
 
 /// Below this airspeed no aerodynamic force is computed, m/s (docs/model.md §5).
 pub const MIN_AERO_AIRSPEED: Real = 1.0;
+/// Longest tick the model integrates, s: a longer `dt` is shortened to it (a NaN or negative one
+/// becomes 0). A tick is one explicit step of the flight model; a physics engine runs ticks of
+/// milliseconds, so a second is already far beyond any real one. An unbounded `dt` overflowed the
+/// gust clock to infinity (its sines to NaN) and each impulse `F·dt` beyond `f32::MAX`, found by
+/// the fuzzer (`fuzz/regressions/model_step/`).
+pub const MAX_TICK_DT: Real = 1.0;
 /// Standard gravity used by the gLoad signal and by the worlds pfc builds, m/s².
 pub const GRAVITY: Real = 9.81;
 /// Smoothing factor of the gLoad signal per tick.

@@ -7,7 +7,7 @@ use pfc_core::guards::{
     MAX_AIRSPEED, MAX_ANGULAR_SPEED, MAX_BODY_SPEED, ResetReason, clamp_length, guard_body,
 };
 use pfc_core::math::{Quat, Real, Vec3};
-use pfc_core::model::{BodyState, Environment, Inputs, Output, State, step};
+use pfc_core::model::{BodyState, Environment, Inputs, MAX_TICK_DT, Output, State, step};
 use pfc_core::wind::ConstantWind;
 
 fn cruising() -> BodyState {
@@ -264,4 +264,48 @@ fn huge_finite_angular_velocity_clamps_to_40_not_to_zero() {
     let (v, clamped) = clamp_length(Vec3::new(0.0, Real::MAX, 0.0), MAX_AIRSPEED);
     assert!(clamped);
     assert_eq!(v, Vec3::new(0.0, 400.0, 0.0));
+}
+
+/// One tick of `dt` s in a 20 m/s wind (gusts on) with full throttle, from a fresh state.
+fn gusty_tick(dt: Real) -> (State, Output) {
+    let a = light_aircraft();
+    let mut state = State::new(&a);
+    let mut out = Output::new(&a);
+    let mut wind = ConstantWind(Vec3::new(20.0, 0.0, 0.0));
+    let mut env = Environment {
+        weather: &mut wind,
+        agl: 800.0,
+    };
+    let inputs = Inputs {
+        controls: pfc_core::controls::ControlInputs {
+            throttle: 1.0,
+            ..Default::default()
+        },
+        ..Default::default()
+    };
+    step(&a, &mut state, &cruising(), &inputs, &mut env, dt, &mut out);
+    (state, out)
+}
+
+/// A huge `dt` overflowed the gust clock to infinity, so the wind and every force became NaN, and
+/// the impulses F·dt overflowed (found by the fuzzer, fuzz/regressions/model_step/). A `dt` above
+/// `MAX_TICK_DT` is now that long, to the bit.
+#[test]
+fn a_tick_longer_than_max_tick_dt_is_max_tick_dt() {
+    assert_eq!(MAX_TICK_DT, 1.0);
+    let (one_s, out_one_s) = gusty_tick(MAX_TICK_DT);
+    assert_eq!(one_s.time, 1.0);
+    for dt in [1.5, 1.0e6, Real::MAX] {
+        let (state, out) = gusty_tick(dt);
+        assert_eq!(state.time, 1.0, "dt {dt}");
+        assert_eq!(out, out_one_s, "dt {dt}");
+    }
+    assert!(out_one_s.wind.iter().all(|w| w.is_finite()));
+    assert!(out_one_s.impulses.iter().any(|i| i.impulse.norm() > 1.0));
+    assert!(
+        out_one_s
+            .impulses
+            .iter()
+            .all(|i| i.impulse.iter().all(|x| x.is_finite()))
+    );
 }
