@@ -49,6 +49,41 @@ pub const MAX_PANELS: usize = 256;
 /// limit keeps Khan & Nahon's attached-flow formula (which divides by cos αe) away from 90° across
 /// its transition window.
 pub const MAX_STALL_ANGLE_DEG: Real = 60.0;
+/// Largest length a definition may give, m: a panel's chord and span, and every body-frame
+/// coordinate the tick multiplies (panel positions, the centre of mass, engine mounts). Ten
+/// kilometres, where the largest aircraft ever built spans 117 m.
+///
+/// This and the limits below bound every factor of every force the tick computes (dynamic pressure
+/// at the 400 m/s airspeed clamp, area, coefficient, lever arm, thrust), so that a definition that
+/// validates gives finite impulses, torques and world points: without them a fuselage drag area of
+/// 3·10³⁸ m² (or a chord, a density, a slope of that size) validated and handed the physics
+/// engine an infinite impulse (found by the fuzzer, `fuzz/regressions/model_step/`).
+pub const MAX_LENGTH_M: Real = 1.0e4;
+/// Largest `fuselage_drag_area`, m²: [`MAX_LENGTH_M`]², the largest panel area.
+pub const MAX_DRAG_AREA_M2: Real = MAX_LENGTH_M * MAX_LENGTH_M;
+/// Largest sea-level air density, kg/m³: water's (air at sea level is 1.225; the surface of
+/// Venus, 65).
+pub const MAX_AIR_DENSITY: Real = 1.0e3;
+/// Largest `density_falloff` of the linear atmosphere, kg/m³ per m: the density at the model's
+/// floor, 1000 m below sea level, is then at most twice [`MAX_AIR_DENSITY`].
+pub const MAX_DENSITY_FALLOFF: Real = 1.0;
+/// Largest aerodynamic coefficient a definition may give: `lift_slope` (per rad; thin-airfoil
+/// theory gives 2π), `skin_friction` and `post_stall_drag`.
+pub const MAX_AERO_COEFFICIENT: Real = 1.0e3;
+/// Smallest aspect ratio in use (`aspect_ratio_override`, or span/chord): the induced drag
+/// Cl²/(π·AR·e) divides by it. Real wings lie between 0.5 and 50.
+pub const MIN_ASPECT_RATIO: Real = 1.0e-3;
+/// Largest aspect ratio in use: Khan & Nahon's slope correction a2D·AR/(AR + …) overflows for a
+/// huge one.
+pub const MAX_ASPECT_RATIO: Real = 1.0e4;
+/// Smallest span efficiency `efficiency`: the induced drag divides by it too (real wings: 0.6–1).
+pub const MIN_EFFICIENCY: Real = 1.0e-3;
+/// Largest `engine.max_thrust_per_engine`, N (the first stage of a Saturn V made 3.4·10⁷ N).
+pub const MAX_THRUST_PER_ENGINE_N: Real = 1.0e9;
+/// Largest `engine.max_rpm`, rev/min (small gas turbines spin near 10⁵): the tick averages the
+/// engines' RPM, and 17 engines near `f32::MAX` overflowed the sum into an infinite `RPM` signal
+/// (found by the fuzzer, `fuzz/regressions/model_step/`).
+pub const MAX_ENGINE_RPM: Real = 1.0e6;
 /// Largest `max_control_deflection_deg`, deg (the per-surface clamp).
 pub const MAX_CONTROL_DEFLECTION_DEG: Real = 45.0;
 
@@ -204,12 +239,16 @@ impl Default for AircraftDef {
 
 impl SurfaceDef {
     fn check(&self, c: &Check<'_>) -> Checked {
-        c.finite3("position", &self.position)?;
+        c.bounded3("position", &self.position, MAX_LENGTH_M)?;
         c.finite3("rotation_deg", &self.rotation_deg)?;
         c.positive("chord", self.chord)?;
+        c.at_most("chord", self.chord, MAX_LENGTH_M)?;
         c.positive("span", self.span)?;
+        c.at_most("span", self.span, MAX_LENGTH_M)?;
         c.positive("lift_slope", self.lift_slope)?;
+        c.at_most("lift_slope", self.lift_slope, MAX_AERO_COEFFICIENT)?;
         c.non_negative("skin_friction", self.skin_friction)?;
+        c.at_most("skin_friction", self.skin_friction, MAX_AERO_COEFFICIENT)?;
         c.within(
             "zero_lift_aoa_deg",
             self.zero_lift_aoa_deg,
@@ -257,8 +296,32 @@ impl SurfaceDef {
                 ),
             ));
         }
+        c.at_least("efficiency", self.efficiency, MIN_EFFICIENCY)?;
         c.non_negative("aspect_ratio_override", self.aspect_ratio_override)?;
+        let ar = self.aspect_ratio();
+        if !(MIN_ASPECT_RATIO..=MAX_ASPECT_RATIO).contains(&ar) {
+            let range = format!("[{MIN_ASPECT_RATIO:?}, {MAX_ASPECT_RATIO:?}]");
+            return Err(if self.aspect_ratio_override > 0.0 {
+                c.err(
+                    "aspect_ratio_override",
+                    format!("must be 0 or in {range}, got {ar:?}"),
+                )
+            } else {
+                c.err(
+                    "span",
+                    format!(
+                        "gives an aspect ratio span/chord of {ar:?}, outside {range}; \
+                         set aspect_ratio_override"
+                    ),
+                )
+            });
+        }
         c.non_negative("post_stall_drag", self.post_stall_drag)?;
+        c.at_most(
+            "post_stall_drag",
+            self.post_stall_drag,
+            MAX_AERO_COEFFICIENT,
+        )?;
         Ok(())
     }
 
@@ -383,7 +446,7 @@ impl AircraftDef {
                 ),
             ));
         }
-        c.finite3("center_of_mass", &self.center_of_mass)?;
+        c.bounded3("center_of_mass", &self.center_of_mass, MAX_LENGTH_M)?;
         c.within(
             "max_control_deflection_deg",
             self.max_control_deflection_deg,
@@ -391,6 +454,11 @@ impl AircraftDef {
             MAX_CONTROL_DEFLECTION_DEG,
         )?;
         c.non_negative("fuselage_drag_area", self.fuselage_drag_area)?;
+        c.at_most(
+            "fuselage_drag_area",
+            self.fuselage_drag_area,
+            MAX_DRAG_AREA_M2,
+        )?;
         c.non_negative("angular_damping", self.angular_damping)?;
         c.positive("alt_agl_smoothing_tau", self.alt_agl_smoothing_tau)?;
 
@@ -398,9 +466,19 @@ impl AircraftDef {
             "atmosphere.air_density_sea_level",
             self.atmosphere.air_density_sea_level,
         )?;
+        c.at_most(
+            "atmosphere.air_density_sea_level",
+            self.atmosphere.air_density_sea_level,
+            MAX_AIR_DENSITY,
+        )?;
         c.non_negative(
             "atmosphere.density_falloff",
             self.atmosphere.density_falloff,
+        )?;
+        c.at_most(
+            "atmosphere.density_falloff",
+            self.atmosphere.density_falloff,
+            MAX_DENSITY_FALLOFF,
         )?;
 
         let e = &self.engine;
@@ -411,8 +489,14 @@ impl AircraftDef {
             ));
         }
         c.non_negative("engine.max_thrust_per_engine", e.max_thrust_per_engine)?;
+        c.at_most(
+            "engine.max_thrust_per_engine",
+            e.max_thrust_per_engine,
+            MAX_THRUST_PER_ENGINE_N,
+        )?;
         c.non_negative("engine.idle_rpm", e.idle_rpm)?;
         c.positive("engine.max_rpm", e.max_rpm)?;
+        c.at_most("engine.max_rpm", e.max_rpm, MAX_ENGINE_RPM)?;
         if e.idle_rpm >= e.max_rpm {
             return Err(c.err(
                 "engine.idle_rpm",
@@ -423,6 +507,17 @@ impl AircraftDef {
             ));
         }
         c.positive("engine.rpm_rate", e.rpm_rate)?;
+        // The tick moves the RPM and the flaps by rate·dt, and a rate that overflows to infinity
+        // makes inf·0 = NaN in a tick of 0 s (found by the fuzzer, fuzz/regressions/model_step/).
+        if !e.rpm_slew().is_finite() {
+            return Err(c.err(
+                "engine.rpm_rate",
+                format!(
+                    "must give a finite RPM slew rpm_rate·max_rpm, got {:?}·{:?}",
+                    e.rpm_rate, e.max_rpm
+                ),
+            ));
+        }
         c.within(
             "engine.min_health_thrust_fraction",
             e.min_health_thrust_fraction,
@@ -440,7 +535,7 @@ impl AircraftDef {
             ));
         }
         for (i, m) in e.mounts.iter().enumerate() {
-            c.finite3(&format!("engine.mounts[{i}]"), m)?;
+            c.bounded3(&format!("engine.mounts[{i}]"), m, MAX_LENGTH_M)?;
         }
 
         let w = &self.wind;
@@ -465,6 +560,17 @@ impl AircraftDef {
             "flaps.flap_deploy_duration",
             self.flaps.flap_deploy_duration,
         )?;
+        let f = &self.flaps;
+        if !(math::abs(f.flap_deflection_deg) / f.flap_deploy_duration).is_finite() {
+            return Err(c.err(
+                "flaps.flap_deploy_duration",
+                format!(
+                    "must give a finite flap rate flap_deflection_deg/flap_deploy_duration, got \
+                     {:?}/{:?}",
+                    f.flap_deflection_deg, f.flap_deploy_duration
+                ),
+            ));
+        }
 
         let s = &self.input_shaper;
         c.positive("input_shaper.throttle_rate", s.throttle_rate)?;

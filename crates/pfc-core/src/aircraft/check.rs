@@ -6,7 +6,7 @@ use alloc::format;
 use alloc::string::String;
 use core::fmt;
 
-use crate::math::Real;
+use crate::math::{self, Real};
 
 /// A definition that cannot fly: the field's path and the reason.
 #[derive(Clone, Debug, PartialEq, Eq)]
@@ -74,6 +74,33 @@ impl Check<'_> {
         } else {
             Err(self.err(field, format!("must be >= 0, got {v:?}")))
         }
+    }
+    pub(super) fn at_most(&self, field: &str, v: Real, hi: Real) -> Checked {
+        if v <= hi {
+            Ok(())
+        } else {
+            Err(self.err(field, format!("must be at most {hi:?}, got {v:?}")))
+        }
+    }
+    pub(super) fn at_least(&self, field: &str, v: Real, lo: Real) -> Checked {
+        if v >= lo {
+            Ok(())
+        } else {
+            Err(self.err(field, format!("must be at least {lo:?}, got {v:?}")))
+        }
+    }
+    /// Each component finite and within ±`limit`.
+    pub(super) fn bounded3(&self, field: &str, v: &[Real; 3], limit: Real) -> Checked {
+        self.finite3(field, v)?;
+        for (i, x) in v.iter().enumerate() {
+            if math::abs(*x) > limit {
+                return Err(self.err(
+                    &format!("{field}[{i}]"),
+                    format!("must be within ±{limit:?}, got {x:?}"),
+                ));
+            }
+        }
+        Ok(())
     }
     pub(super) fn within(&self, field: &str, v: Real, lo: Real, hi: Real) -> Checked {
         self.finite(field, v)?;
