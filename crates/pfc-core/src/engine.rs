@@ -80,6 +80,23 @@ impl EngineDef {
         self.rpm_rate * self.max_rpm
     }
 
+    /// `rpm` brought into [0, `max_rpm`]: NaN and negative RPM are 0 (rest), more than `max_rpm` is
+    /// `max_rpm`. The engines' own steps never leave that range, but an RPM set from outside
+    /// (`State::set_engine_rpm`, a spawn's starting RPM) may: a NaN one reached the `RPM` signal
+    /// (found by the fuzzer, `fuzz/regressions/world_ops/`). [`step_engines`] cleans every RPM
+    /// first.
+    pub fn clean_rpm(&self, rpm: Real) -> Real {
+        if rpm >= 0.0 {
+            if rpm <= self.max_rpm {
+                rpm
+            } else {
+                self.max_rpm
+            }
+        } else {
+            0.0
+        }
+    }
+
     /// The RPM one tick of `dt` seconds after `rpm`, moving toward `target`.
     pub fn step_rpm(&self, rpm: Real, target: Real, dt: Real) -> Real {
         crate::controls::approach(rpm, target, self.rpm_slew() * dt)
@@ -144,7 +161,7 @@ pub struct EngineCommand {
 }
 
 /// Advance every engine by `dt` seconds and return each engine's thrust, N, through `thrust_out`,
-/// which must hold one slot per engine.
+/// which must hold one slot per engine. Each RPM is [cleaned](EngineDef::clean_rpm) first.
 pub fn step_engines(
     def: &EngineDef,
     engines: &mut [EngineState],
@@ -157,6 +174,7 @@ pub fn step_engines(
     let mut total = 0.0;
     let mut rpm_sum = 0.0;
     for (i, (e, t)) in engines.iter_mut().zip(thrust_out.iter_mut()).enumerate() {
+        e.rpm = def.clean_rpm(e.rpm);
         let out = i < MAX_ENGINES && failed & (1u32 << i) != 0;
         if destroyed {
             e.rpm = 0.0;

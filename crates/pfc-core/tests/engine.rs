@@ -231,3 +231,40 @@ fn tick_thrust_along_the_nose_at_the_centre_of_mass() {
     let (s, _) = calm_tick(&a, &body, &inputs, dt);
     assert_eq!(s.engines[0].rpm, 27.0, "from rest: 1350·0.02");
 }
+
+/// An RPM set from outside the tick (a spawn's starting RPM, `State::set_engine_rpm`) is brought
+/// into [0, max_rpm] before the engine steps: a NaN one reached the `RPM` signal (found by the
+/// fuzzer, fuzz/regressions/world_ops/).
+#[test]
+fn an_rpm_set_outside_its_range_is_cleaned_before_the_step() {
+    let a = AircraftDef::default().validate().unwrap();
+    let body = level_body(0.0, 0.0);
+    // Throttle 0: the engine heads for idle, 800 RPM, at 1350 RPM/s, 13.5 RPM in 0.01 s.
+    for (set, after) in [
+        (Real::NAN, 13.5),
+        (-5.0, 13.5),
+        (Real::INFINITY, 2700.0 - 13.5),
+        (1.0e30, 2700.0 - 13.5),
+        (500.0, 513.5),
+    ] {
+        let mut state = State::new(&a);
+        state.set_engine_rpm(set);
+        let mut out = Output::new(&a);
+        let mut calm = ConstantWind::calm();
+        let mut env = Environment {
+            weather: &mut calm,
+            agl: 10.0,
+        };
+        step(
+            &a,
+            &mut state,
+            &body,
+            &Inputs::default(),
+            &mut env,
+            0.01,
+            &mut out,
+        );
+        assert_eq!(state.engines[0].rpm, after, "set to {set}");
+        assert_eq!(state.signals.rpm, after / 2700.0, "set to {set}");
+    }
+}
