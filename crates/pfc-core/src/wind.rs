@@ -29,6 +29,11 @@ pub const WIND_SAMPLE_INTERVAL: Real = 0.5;
 /// gust ever measured is 113 m/s; a source reporting more than the airspeed clamp (400 m/s) is
 /// broken, and an unbounded one would overflow the gusts to infinity.
 pub const MAX_WIND_SPEED: Real = 400.0;
+/// Largest gust phase offset (`WindState::gust_seed`) used as it is, rad; a larger one, or one that
+/// is not finite, counts as 0. The phases 5.1·(27.3 + s) overflow to infinity beyond about
+/// 6·10³⁷ rad, and their sines to NaN: a spawn's seed of −∞ turned the wind, the airspeed and every
+/// force into NaN (found by the fuzzer, `fuzz/regressions/world_ops/`).
+pub const MAX_GUST_SEED: Real = 1.0e30;
 /// Gust phase seed of the x axis.
 pub const GUST_SEED_X: Real = 0.0;
 /// Gust phase seed of the z axis.
@@ -205,7 +210,8 @@ pub struct WindState {
     sampled: bool,
     /// How many times the source has been read.
     reads: u64,
-    /// This aircraft's gust phase offset, rad, added to every axis seed.
+    /// This aircraft's gust phase offset, rad, added to every axis seed (0 when it is not finite
+    /// or beyond ±[`MAX_GUST_SEED`]).
     pub gust_seed: Real,
 }
 
@@ -278,10 +284,16 @@ impl WindState {
     }
 }
 
-/// The gust vector, m/s, for a steady wind of `steady_speed` m/s at gust clock `t` s.
+/// The gust vector, m/s, for a steady wind of `steady_speed` m/s at gust clock `t` s, with the
+/// aircraft's phase offset `seed` rad (0 when it is not finite or beyond ±[`MAX_GUST_SEED`]).
 ///
 /// The same numbers as three [`gust_axis`] calls, with the nine sines evaluated side by side.
 pub fn gust(params: &WindParams, steady_speed: Real, t: Real, seed: Real) -> Vec3 {
+    let seed = if math::abs(seed) <= MAX_GUST_SEED {
+        seed
+    } else {
+        0.0
+    };
     let amp = params.gust_intensity * steady_speed;
     let amp = if amp < MAX_WIND_SPEED {
         amp

@@ -333,6 +333,27 @@ fn different_gust_seeds_give_different_gusts() {
     );
 }
 
+/// A spawn's gust seed of −∞ turned every phase, the wind, the airspeed and the forces into NaN
+/// (found by the fuzzer, fuzz/regressions/world_ops/). A seed that is not finite, or beyond
+/// ±MAX_GUST_SEED (where 5.1·(27.3 + s) overflows), gusts as seed 0 does, to the bit.
+#[test]
+fn a_broken_gust_seed_counts_as_zero() {
+    use pfc_core::wind::MAX_GUST_SEED;
+    assert_eq!(MAX_GUST_SEED, 1.0e30);
+    let zero = wind_after(WindParams::default(), 0.0, 50);
+    for seed in [Real::NEG_INFINITY, Real::NAN, Real::MAX, -1.0e31] {
+        assert_eq!(
+            wind_after(WindParams::default(), seed, 50),
+            zero,
+            "seed {seed}"
+        );
+    }
+    // The limit itself is a seed like any other: finite gusts, not those of seed 0.
+    let at_limit = wind_after(WindParams::default(), MAX_GUST_SEED, 50);
+    assert!(at_limit.iter().all(|w| w.iter().all(|c| c.is_finite())));
+    assert_ne!(at_limit, zero);
+}
+
 #[test]
 fn absurd_weather_source_is_limited_not_overflowed() {
     // Found by proptest_tick: a source reporting 10³⁰ m/s made the gust amplitude infinite and the
