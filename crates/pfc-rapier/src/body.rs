@@ -7,7 +7,7 @@
 //! 2. **Guards** ([`pfc_core::guards`]), on the body itself: a broken state (NaN, |v| > 10⁶ m/s)
 //!    zeroes both velocities with `set_linvel`/`set_angvel` and ends the tick; a non-finite
 //!    position or orientation also restores the last good pose. A spike above 600 m/s or 40 rad/s is
-//!    clamped and written back.
+//!    clamped and written back, and so is an orientation the guard renormalized.
 //! 3. **Wind**: the core samples the weather source (2 Hz) and adds gusts.
 //! 4. **Surfaces**: each panel's impulse `F·dt` (N·s) with `apply_impulse_at_point` at the panel's
 //!    world position, so a tail pitches and a wingtip rolls.
@@ -39,8 +39,8 @@
 use std::sync::Arc;
 
 use pfc_core::aircraft::Aircraft;
-use pfc_core::guards::ResetReason;
-use pfc_core::math::{Real, Vec3};
+use pfc_core::guards::guard_orientation;
+use pfc_core::math::{Real, Vec3, is_finite_vec};
 use pfc_core::model::{self, Environment, Inputs, Output, State};
 use pfc_core::signals::Signals;
 use pfc_core::trim::Trim;
@@ -228,12 +228,22 @@ impl FlightBody {
             &mut self.output,
         );
         let out = &self.output;
-        // 2. Guards, written back to the body.
-        if let Some(reason) = out.guard.reset {
-            if matches!(
-                reason,
-                ResetReason::NonFinitePosition | ResetReason::NonFiniteOrientation
-            ) {
+        // 2. Guards, written back to the body. A finite orientation far from unit length (a raw
+        // teleport) is renormalized on the body too, not only for the tick: rapier integrating a
+        // quaternion of length 200 turned the velocities into NaN (found by the fuzzer,
+        // fuzz/regressions/world_ops/). One within the tolerance is the body's own, untouched.
+        let orientation = guard_orientation(&state.orientation);
+        if let Some(q) = orientation
+            && q != state.orientation
+        {
+            body.set_rotation(convert::to_rapier_rot(q), true);
+        }
+        if out.guard.reset.is_some() {
+            // The reset reason names the first broken check only, so a NaN velocity hid a NaN
+            // pose, which rapier then moved (found by the fuzzer, fuzz/regressions/world_ops/):
+            // the pose is checked itself.
+            let pose_ok = is_finite_vec(&state.position) && orientation.is_some();
+            if !pose_ok {
                 let pose = self.last_good_pose.unwrap_or(Pose::IDENTITY);
                 body.set_position(pose, true);
             }
@@ -267,5 +277,72 @@ impl FlightBody {
         }
         // 7. Signals: already in `self.state.signals`.
         Some(out)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use pfc_core::guards::ResetReason;
+    use pfc_core::math::{Real, Vec3};
+    use pfc_core::model::BodyState;
+
+    use crate::{AircraftPose, World, presets};
+
+    /// A NaN velocity and a NaN position at once: the reset reports the velocity (the first check),
+    /// and the pose still goes back to the last good one before rapier moves the body.
+    #[test]
+    fn a_nan_pose_behind_a_nan_velocity_is_restored_too() {
+        let mut w = World::default();
+        let good = Vec3::new(0.0, 500.0, 0.0);
+        let id = w.add_aircraft(presets::trainer(), AircraftPose::at(good), Vec3::zeros());
+        w.step();
+        let last_good = w.body_state(id).unwrap().position;
+        let broken = BodyState {
+            position: Vec3::new(0.5, Real::NAN, 0.0),
+            linear_velocity: Vec3::new(Real::NAN, 0.0, 0.0),
+            ..w.body_state(id).unwrap()
+        };
+        w.set_body_state(id, &broken).unwrap();
+        w.step();
+        let out = w.flight(id).unwrap().output();
+        assert_eq!(out.guard.reset, Some(ResetReason::NonFiniteVelocity));
+        let b = w.body_state(id).unwrap();
+        // Restored, at rest, then one rapier step of gravity: x and z exactly, y within g·dt².
+        assert_eq!((b.position.x, b.position.z), (last_good.x, last_good.z));
+        assert!((b.position.y - last_good.y).abs() < 1.0e-3, "{b:?}");
+        assert_eq!(b.linear_velocity.x, 0.0);
+    }
+
+    /// A teleport to a quaternion of length 213.7: the body itself is renormalized before rapier
+    /// integrates it (rapier turned the velocities into NaN), and stays finite.
+    #[test]
+    fn an_unnormalized_orientation_is_renormalized_on_the_body() {
+        let mut w = World::default();
+        let id = w.add_aircraft(
+            presets::trainer(),
+            AircraftPose::at(Vec3::new(0.0, 500.0, 0.0)),
+            Vec3::new(0.0, 0.0, -50.0),
+        );
+        let raw = nalgebra::Quaternion::new(-123.37, -123.37, -123.37, 0.0);
+        let teleport = BodyState {
+            orientation: pfc_core::math::Quat::new_unchecked(raw),
+            ..w.body_state(id).unwrap()
+        };
+        w.teleport(id, &teleport).unwrap();
+        w.step();
+        // (w, x, y, z) = −(1, 1, 1, 0)/√3, turned by one step of a rotation that starts at rest.
+        let q = w.body_state(id).unwrap().orientation.into_inner();
+        let third = -(1.0 as Real / 3.0).sqrt();
+        for (c, expected) in [(q.w, third), (q.i, third), (q.j, third), (q.k, 0.0)] {
+            assert!((c - expected).abs() < 1.0e-3, "{q:?}");
+        }
+        for _ in 0..120 {
+            w.step();
+            let b = w.body_state(id).unwrap();
+            let q = b.orientation.quaternion();
+            assert!((q.norm() - 1.0).abs() < 1.0e-5, "|q| = {}", q.norm());
+            assert!(b.linear_velocity.iter().all(|x| x.is_finite()), "{b:?}");
+            assert!(b.angular_velocity.iter().all(|x| x.is_finite()), "{b:?}");
+        }
     }
 }
