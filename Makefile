@@ -13,7 +13,7 @@ PY_TARGET := $(CURDIR)/target/py
 export CARGO_TERM_COLOR := never
 
 .PHONY: demo test lint check-imports fmt-check clippy doc test-rust test-determinism test-nostd test-python \
-	venv install-cli install-dev bench bench-python pictures clean
+	venv install-cli install-dev bench bench-python pictures fuzz fuzz-smoke fuzz-install clean
 
 ## demo: set everything up and fly the default aircraft (the trainer): takeoff, climb, 180° turn.
 demo: install-cli
@@ -89,6 +89,49 @@ bench:
 ## bench-python: pfc against JSBSim, side by side, in its own virtual environment.
 bench-python:
 	$(PYTHON) benches/python/bench_vs_jsbsim.py
+
+## fuzz: coverage-guided fuzzing (libFuzzer through cargo-fuzz, nightly), each target of
+## crates/pfc-fuzz in turn for FUZZ_SECONDS, adding what finds new coverage to fuzz/corpus/<target>/
+## (minimize it before committing: `cargo +nightly fuzz cmin <target>`). A crash lands in
+## fuzz/artifacts/<target>/: fix it, copy it to fuzz/regressions/<target>/ (the stable corpus test
+## replays both folders). Not part of make test.
+## fuzz-smoke: each target for FUZZ_SMOKE_SECONDS, starting from a copy of the committed corpus, so
+## the tree stays as it is.
+##
+## --sanitizer none: pfc-core and pfc-rapier are #![forbid(unsafe_code)] (and so is pfc-fuzz), so
+## the memory errors AddressSanitizer finds cannot start in pfc's code; what the fuzzer hunts is
+## panics and broken properties, which plain libFuzzer finds at about twice ASan's speed.
+## --debug-assertions: overflow checks, slice bounds and pfc's own debug_asserts (the tick's SafeNum
+## check, the flight body's mass check) fire as crashes.
+FUZZ_TARGETS := toml_definition model_step signal_decode world_ops
+FUZZ_SECONDS ?= 1800
+FUZZ_SMOKE_SECONDS ?= 30
+FUZZ := $(CARGO) +nightly fuzz
+FUZZ_BUILD_FLAGS := --sanitizer none --debug-assertions
+# A hang is an input that runs for more than 20 s; 8 KiB holds the largest preset's TOML (2.8 KiB)
+# with room for the fuzzer to grow it.
+FUZZ_RUN_FLAGS := -timeout=20 -max_len=8192
+
+fuzz-install:
+	@$(CARGO) fuzz --version >/dev/null 2>&1 || $(CARGO) install cargo-fuzz --locked
+
+fuzz: fuzz-install
+	$(FUZZ) build $(FUZZ_BUILD_FLAGS)
+	set -e; for t in $(FUZZ_TARGETS); do \
+		mkdir -p fuzz/corpus/$$t fuzz/regressions/$$t; \
+		$(FUZZ) run $(FUZZ_BUILD_FLAGS) $$t fuzz/corpus/$$t fuzz/regressions/$$t -- \
+			$(FUZZ_RUN_FLAGS) -max_total_time=$(FUZZ_SECONDS); \
+	done
+
+fuzz-smoke: fuzz-install
+	$(FUZZ) build $(FUZZ_BUILD_FLAGS)
+	set -e; tmp=$$(mktemp -d); trap 'rm -rf "$$tmp"' EXIT; \
+	for t in $(FUZZ_TARGETS); do \
+		mkdir -p "$$tmp/$$t" fuzz/regressions/$$t; \
+		cp fuzz/corpus/$$t/* "$$tmp/$$t/"; \
+		$(FUZZ) run $(FUZZ_BUILD_FLAGS) $$t "$$tmp/$$t" fuzz/regressions/$$t -- \
+			$(FUZZ_RUN_FLAGS) -max_total_time=$(FUZZ_SMOKE_SECONDS); \
+	done
 
 clean:
 	$(CARGO) clean
