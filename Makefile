@@ -13,14 +13,14 @@ PY_TARGET := $(CURDIR)/target/py
 export CARGO_TERM_COLOR := never
 
 .PHONY: demo test lint check-imports fmt-check clippy doc test-rust test-determinism test-nostd test-python \
-	venv install-cli install-dev bench bench-python pictures soak fuzz fuzz-smoke fuzz-install clean
+	venv install-cli install-dev bench bench-python pictures soak fuzz fuzz-smoke fuzz-install test-fuzz clean
 
 ## demo: set everything up and fly the default aircraft (the trainer): takeoff, climb, 180° turn.
 demo: install-cli
 	$(VENV)/bin/pfc fly --plot flight.png --csv flight.csv
 
 ## test: every check, as CI runs it.
-test: lint test-rust test-determinism test-nostd test-python
+test: lint test-rust test-determinism test-nostd test-fuzz test-python
 	@echo "make test: all checks passed"
 
 lint: check-imports fmt-check clippy doc
@@ -130,6 +130,17 @@ fuzz: fuzz-install
 		$(FUZZ) run $(FUZZ_BUILD_FLAGS) $$t fuzz/corpus/$$t fuzz/regressions/$$t -- \
 			$(FUZZ_RUN_FLAGS) -max_total_time=$(FUZZ_SECONDS); \
 	done
+
+## test-fuzz (in make test): fuzz-smoke where a nightly toolchain exists; rustup's servers are out
+## of reach here, so without nightly it says so and leaves the corpus to the stable replay test
+## (crates/pfc-fuzz/tests/corpus.rs, in test-rust). Costs about 3.5 min of nightly build on a cold
+## tree, then 4 × FUZZ_SMOKE_SECONDS.
+test-fuzz:
+	@if rustup toolchain list 2>/dev/null | grep -q '^nightly'; then \
+		$(MAKE) --no-print-directory fuzz-smoke; \
+	else \
+		echo "test-fuzz: no nightly toolchain, so no fuzzing; the corpus replays on stable in test-rust"; \
+	fi
 
 fuzz-smoke: fuzz-install
 	$(FUZZ) build $(FUZZ_BUILD_FLAGS)
