@@ -85,10 +85,7 @@ fn deserialize_error(
 ) -> DefinitionError {
     let inner = e.inner();
     let message = inner.message().trim();
-    let mut path = e.path().to_string();
-    if path == "." {
-        path = ROOT_PATH.to_string();
-    }
+    let path = field_path(e.path());
     let reason = match unknown_name(message) {
         Some(unknown) => {
             // serde_path_to_error ends the path at an unknown key, so the reason does not repeat
@@ -106,6 +103,46 @@ fn deserialize_error(
         None => message.to_string(),
     };
     DefinitionError::new(path, with_line(text, &reason, inner.span()))
+}
+
+/// A field's path as TOML spells it: `surfaces[0].chord`, [`ROOT_PATH`] for the document itself.
+fn field_path(path: &serde_path_to_error::Path) -> String {
+    use serde_path_to_error::Segment;
+    let mut out = String::new();
+    for segment in path.iter() {
+        let key = match segment {
+            Segment::Seq { index } => {
+                out.push_str(&format!("[{index}]"));
+                continue;
+            }
+            Segment::Map { key } => toml_key(key),
+            Segment::Enum { variant } => toml_key(variant),
+            Segment::Unknown => String::from("?"),
+        };
+        if !out.is_empty() {
+            out.push('.');
+        }
+        out.push_str(&key);
+    }
+    if out.is_empty() {
+        out.push_str(ROOT_PATH);
+    }
+    out
+}
+
+/// A key as a path names it: bare when TOML would write it bare (`chord`), quoted otherwise, so
+/// that an empty key is `""` rather than nothing (`"" = 2` gave the path `""`, printed as an error
+/// that named no field; found by the fuzzer, `fuzz/regressions/toml_definition/`).
+fn toml_key(key: &str) -> String {
+    let bare = !key.is_empty()
+        && key
+            .chars()
+            .all(|c| c.is_ascii_alphanumeric() || c == '_' || c == '-');
+    if bare {
+        key.to_string()
+    } else {
+        format!("{key:?}")
+    }
 }
 
 /// An error of the parse: a duplicate key named with its path, or a syntax error at `line N`.
@@ -147,11 +184,11 @@ fn dotted_key(text: &str, span: &Range<usize>, key: &str) -> String {
     let line_start = text[..span.start].rfind('\n').map_or(0, |i| i + 1);
     let before = text[line_start..span.end].trim();
     if before.contains(['=', '{', ',', '[']) {
-        return key.to_string();
+        return toml_key(key);
     }
     before
         .split('.')
-        .map(|k| unquote(k.trim()))
+        .map(|k| toml_key(&unquote(k.trim())))
         .collect::<Vec<_>>()
         .join(".")
 }
@@ -164,10 +201,11 @@ fn collect_headers(
     out: &mut Vec<(Range<usize>, String)>,
 ) {
     for (k, v) in table.iter() {
+        let key = toml_key(k.get_ref());
         let path = if prefix.is_empty() {
-            k.get_ref().to_string()
+            key
         } else {
-            format!("{prefix}.{}", k.get_ref())
+            format!("{prefix}.{key}")
         };
         match v.get_ref() {
             DeValue::Table(t) => {
@@ -272,6 +310,8 @@ fn edit_distance(a: &str, b: &str) -> usize {
 
 #[cfg(test)]
 mod tests {
+    use alloc::string::ToString;
+
     use super::{edit_distance, suggestion};
 
     #[test]
@@ -280,6 +320,25 @@ mod tests {
         assert_eq!(edit_distance("chordd", "chord"), 1);
         assert_eq!(edit_distance("kitten", "sitting"), 3);
         assert_eq!(edit_distance("", "abc"), 3);
+    }
+
+    #[test]
+    fn an_empty_or_odd_key_is_quoted_in_the_path() {
+        use crate::aircraft::AircraftDef;
+        let e = AircraftDef::from_toml_str("\"\" = 2\n").unwrap_err();
+        assert_eq!(e.path, "\"\"");
+        assert!(
+            e.reason
+                .starts_with("unknown field, expected one of 'name'"),
+            "{e}"
+        );
+        let e = AircraftDef::from_toml_str("[engine]\n\"max rpm\" = 1.0\n").unwrap_err();
+        assert_eq!(e.path, "engine.\"max rpm\"");
+        let e = AircraftDef::from_toml_str("\"\" = 1\n\"\" = 2\n").unwrap_err();
+        assert_eq!(e.to_string(), "\"\": duplicate key '' (line 2)");
+        // Bare keys read as before.
+        let e = AircraftDef::from_toml_str("[[surfaces]]\nchordd = 1.5\n").unwrap_err();
+        assert_eq!(e.path, "surfaces[0].chordd");
     }
 
     #[test]
