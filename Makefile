@@ -92,15 +92,15 @@ bench-python:
 
 ## fuzz: coverage-guided fuzzing (libFuzzer through cargo-fuzz, nightly), each target of
 ## crates/pfc-fuzz in turn for FUZZ_SECONDS, adding what finds new coverage to fuzz/corpus/<target>/
-## (minimize it before committing: `cargo +nightly fuzz cmin <target>`). A crash lands in
-## fuzz/artifacts/<target>/: fix it, copy it to fuzz/regressions/<target>/ (the stable corpus test
-## replays both folders). Not part of make test.
+## (minimize it before committing, `cargo +nightly fuzz cmin <target>`, to at most 40 inputs a
+## target). A crash lands in fuzz/artifacts/<target>/: fix it, copy it to
+## fuzz/regressions/<target>/ (the stable corpus test replays both folders). Not part of make test.
 ## fuzz-smoke: each target for FUZZ_SMOKE_SECONDS, starting from a copy of the committed corpus, so
 ## the tree stays as it is.
 ##
 ## --sanitizer none: pfc-core and pfc-rapier are #![forbid(unsafe_code)] (and so is pfc-fuzz), so
 ## the memory errors AddressSanitizer finds cannot start in pfc's code; what the fuzzer hunts is
-## panics and broken properties, which plain libFuzzer finds at about twice ASan's speed.
+## panics and broken properties, and without ASan's instrumentation it runs more inputs a second.
 ## --debug-assertions: overflow checks, slice bounds and pfc's own debug_asserts (the tick's SafeNum
 ## check, the flight body's mass check) fire as crashes.
 FUZZ_TARGETS := toml_definition model_step signal_decode world_ops
