@@ -99,6 +99,11 @@ fn substeps_and_the_frame_accumulator_keep_time() {
     assert_eq!(w.steps(), 6);
     assert_eq!(w.advance(0.01), 0);
     assert_eq!(w.advance(0.01), 1);
+    // Frames that run nothing: not finite, not positive.
+    for bad in [Real::NAN, Real::INFINITY, 0.0, -1.0] {
+        assert_eq!(w.advance(bad), 0);
+    }
+    assert_eq!(w.steps(), 7);
     for _ in 0..60 * 20 {
         w.step();
     }
@@ -318,4 +323,29 @@ fn far_colliders_disabled_change_nothing_in_flight_and_come_back_to_land() {
         (keep_landed - lean_landed).norm() < 0.5,
         "{keep_landed:?} vs {lean_landed:?}"
     );
+}
+
+/// A stalled frame of 10⁶ s counts as `MAX_FRAME_DT` (1000 s: 60 000 steps of 1/60 s) instead of
+/// never returning, and a world whose fixed step is 0 runs nothing instead of looping forever.
+#[test]
+fn advance_clamps_a_stalled_frame_and_refuses_a_zero_step() {
+    use pfc::rapier::world::MAX_FRAME_DT;
+    let mut w = World::new(WorldConfig {
+        dt: 1.0 / 60.0,
+        ..Default::default()
+    });
+    let n = w.advance(1.0e6);
+    assert_eq!(MAX_FRAME_DT, 1000.0);
+    // 1000 s of 1/60 s steps: 60 000, give or take the f32 rounding of the accumulator. Each of
+    // the 60 000 subtractions from a value below 1024 rounds by at most half an ulp, 2^-15 s,
+    // 1.8 s in all at worst, 110 steps (the f32 step itself is 7e-10 s off 1/60 s).
+    assert!((59_890..=60_110).contains(&n), "{n}");
+    assert_eq!(w.steps(), n as u64);
+
+    let mut w = World::new(WorldConfig {
+        dt: 0.0,
+        ..Default::default()
+    });
+    assert_eq!(w.advance(0.1), 0);
+    assert_eq!(w.steps(), 0);
 }

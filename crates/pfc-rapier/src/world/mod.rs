@@ -82,3 +82,4 @@ pub use config::{
 pub use spawn::{AircraftPose, Spawn, attitude, default_gust_seed, gear_height, heading_deg};
 pub(crate) use state::Slot;
 pub use state::World;
+pub use step::MAX_FRAME_DT;

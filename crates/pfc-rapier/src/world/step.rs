@@ -11,14 +11,23 @@ use super::state::World;
 use crate::agl::agl_filter;
 use crate::convert;
 
+/// Longest frame [`World::advance`] takes in one call, s. A longer `frame_dt` counts as this much
+/// and the rest is dropped, as game loops clamp a frame after a stall (rather than run hours of
+/// steps to catch up). It also keeps the f32 accumulator precise: near 1.4·10⁵ s one step of
+/// 1/120 s is below half its resolution, and subtracting it would no longer change it.
+pub const MAX_FRAME_DT: Real = 1000.0;
+
 impl World {
     /// Run fixed steps for `frame_dt` seconds of real time (the rest carries over). Returns the
-    /// number of steps run.
+    /// number of steps run. A frame that is not finite and positive runs nothing, and so does a
+    /// world whose fixed step is not; a frame longer than [`MAX_FRAME_DT`] counts as
+    /// [`MAX_FRAME_DT`].
     pub fn advance(&mut self, frame_dt: Real) -> usize {
-        if !(frame_dt.is_finite() && frame_dt > 0.0) {
+        let dt = self.config.dt;
+        if !(frame_dt.is_finite() && frame_dt > 0.0 && dt.is_finite() && dt > 0.0) {
             return 0;
         }
-        self.accumulator += frame_dt;
+        self.accumulator += frame_dt.min(MAX_FRAME_DT);
         let mut n = 0;
         while self.accumulator >= self.config.dt {
             self.accumulator -= self.config.dt;
