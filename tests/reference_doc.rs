@@ -12,7 +12,7 @@ use std::collections::BTreeMap;
 
 use pfc::core::aircraft::{AircraftDef, ColliderDef, SurfaceDef};
 use pfc::core::signals::{ENGINE_RPM, PROPELLER_ANGLE, SIGNALS, SignalSpec};
-use pfc::core::{aero, guards, model, propeller, signals, wind};
+use pfc::core::{aero, aircraft, guards, model, propeller, signals, wind};
 
 const DOC: &str = include_str!("../docs/reference.md");
 
@@ -263,6 +263,18 @@ fn limit_table_matches_the_constants() {
             "propeller::MAX_RATED_POWER" => propeller::MAX_RATED_POWER,
             "propeller::MIN_ROTOR_INERTIA" => propeller::MIN_ROTOR_INERTIA,
             "propeller::MAX_ROTOR_INERTIA" => propeller::MAX_ROTOR_INERTIA,
+            "model::MAX_TICK_DT" => model::MAX_TICK_DT,
+            "wind::MAX_GUST_SEED" => wind::MAX_GUST_SEED,
+            "aircraft::MAX_LENGTH_M" => aircraft::MAX_LENGTH_M,
+            "aircraft::MAX_DRAG_AREA_M2" => aircraft::MAX_DRAG_AREA_M2,
+            "aircraft::MAX_AIR_DENSITY" => aircraft::MAX_AIR_DENSITY,
+            "aircraft::MAX_DENSITY_FALLOFF" => aircraft::MAX_DENSITY_FALLOFF,
+            "aircraft::MAX_AERO_COEFFICIENT" => aircraft::MAX_AERO_COEFFICIENT,
+            "aircraft::MIN_ASPECT_RATIO" => aircraft::MIN_ASPECT_RATIO,
+            "aircraft::MAX_ASPECT_RATIO" => aircraft::MAX_ASPECT_RATIO,
+            "aircraft::MIN_EFFICIENCY" => aircraft::MIN_EFFICIENCY,
+            "aircraft::MAX_THRUST_PER_ENGINE_N" => aircraft::MAX_THRUST_PER_ENGINE_N,
+            "aircraft::MAX_ENGINE_RPM" => aircraft::MAX_ENGINE_RPM,
             other => panic!("`{other}` is not a limit this test knows; add it here"),
         };
         assert_eq!(value as f32, actual, "`{name}`");
@@ -282,6 +294,18 @@ fn limit_table_matches_the_constants() {
         "propeller::MAX_RATED_POWER",
         "propeller::MIN_ROTOR_INERTIA",
         "propeller::MAX_ROTOR_INERTIA",
+        "model::MAX_TICK_DT",
+        "wind::MAX_GUST_SEED",
+        "aircraft::MAX_LENGTH_M",
+        "aircraft::MAX_DRAG_AREA_M2",
+        "aircraft::MAX_AIR_DENSITY",
+        "aircraft::MAX_DENSITY_FALLOFF",
+        "aircraft::MAX_AERO_COEFFICIENT",
+        "aircraft::MIN_ASPECT_RATIO",
+        "aircraft::MAX_ASPECT_RATIO",
+        "aircraft::MIN_EFFICIENCY",
+        "aircraft::MAX_THRUST_PER_ENGINE_N",
+        "aircraft::MAX_ENGINE_RPM",
     ] {
         assert!(
             seen.contains(&must),
