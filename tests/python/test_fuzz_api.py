@@ -571,7 +571,7 @@ SCALES = (0.0, -1.0, 1e-30, 1e-6, 0.01, 0.5, 2.0, 100.0, 1e6, 1e30)
 @st.composite
 def definitions(draw: Draw) -> dict[str, Any]:
     """A preset's definition dict with up to three fields broken (or merely changed)."""
-    d = copy.deepcopy(DEFINITIONS[draw(st.sampled_from(pfc.PRESETS), label="preset")])
+    d = copy.deepcopy(DEFINITIONS[draw(st.sampled_from(pfc.PRESETS))])
     for _ in range(draw(st.integers(0, 3))):
         paths = leaf_paths(d)
         if not paths:
@@ -1000,7 +1000,7 @@ def fleet_set_state(draw: Draw, n: int) -> Call:
     if indices is not None or draw(st.booleans()):
         kwargs["indices"] = indices
     k = row_count(indices, n)
-    well_formed = draw(st.booleans(), label="well-formed rows")  # else any row argument may be bad
+    well_formed = draw(st.booleans())  # else any row argument may be bad
     for name, width, scale in (
         ("position", 3, 1e4),
         ("velocity", 3, 1e3),
