@@ -7,7 +7,7 @@ name says otherwise; signal units are in ``SIGNAL_UNITS``.
 
 import os
 from collections.abc import Callable, Iterable, Mapping, Sequence
-from typing import Any, ClassVar, Final, Protocol, Union, final, overload
+from typing import Any, ClassVar, Final, Literal, Protocol, Union, final, overload
 
 import numpy as np
 import numpy.typing as npt
@@ -135,12 +135,25 @@ def attitude(
 
 @final
 class Snapshot:
-    """The exact state of a Sim or a Fleet; restore it with ``restore``."""
+    """The exact state of a Sim or a Fleet; restore it with ``restore``.
+
+    ``to_bytes`` / ``from_bytes`` (and pickle, through them) carry it to a file or another
+    process; a snapshot read back restores into any Sim or Fleet of the same aircraft, n, dt
+    (and, for a Fleet, ccd, wind, first_index, fleet_size).
+    """
 
     @property
     def time(self) -> float: ...
     @property
     def steps(self) -> int: ...
+    @property
+    def kind(self) -> Literal["Sim", "Fleet"]: ...
+    @property
+    def aircraft_count(self) -> int: ...
+    def to_bytes(self) -> bytes: ...
+    @classmethod
+    def from_bytes(cls, data: bytes | bytearray) -> Snapshot: ...
+    def __reduce__(self) -> tuple[Callable[[bytes], Snapshot], tuple[bytes]]: ...
 
 class _Simulation(Protocol):
     """What ``Sim`` and ``Fleet`` share (a typing device: there is no such class at run time)."""
@@ -273,6 +286,8 @@ class Fleet(_Simulation):
         threads: int | None = None,
         wind: _Vector | None = None,
         ccd: bool = True,
+        first_index: int = 0,
+        fleet_size: int | None = None,
     ) -> Fleet: ...
     def step(self, controls: npt.NDArray[np.float32] | None = None, n: int = 1) -> None: ...
     @overload
@@ -327,6 +342,12 @@ class Fleet(_Simulation):
     def __len__(self) -> int: ...
     @property
     def threads(self) -> int: ...
+    @property
+    def first_index(self) -> int: ...
+    @property
+    def fleet_size(self) -> int | None: ...
+    @property
+    def world_sizes(self) -> tuple[int, ...]: ...
     def definition(self) -> dict[str, Any]: ...
 
 @final

@@ -1367,17 +1367,18 @@ def test_toml_files(preset: str, edits: list[tuple[float, int, str]], entry: str
         checked(obj, lambda: obj.step(n=10), "step(n=10)")
 
 
-def test_snapshots_cannot_be_made_copied_or_pickled() -> None:
+def test_snapshots_cannot_be_made_but_copy_and_pickle_through_bytes() -> None:
     sim = pfc.Sim()
     snap = sim.snapshot()
+    raised, _ = checked(sim, lambda: pfc.Snapshot(), "Snapshot()")
+    assert raised
     for make in (
-        lambda: pfc.Snapshot(),
-        lambda: pickle.dumps(snap),
+        lambda: pickle.loads(pickle.dumps(snap)),
         lambda: copy.deepcopy(snap),
         lambda: copy.copy(snap),
     ):
-        raised, _ = checked(sim, make, "snapshot copy")
-        assert raised
+        raised, other = checked(sim, make, "snapshot copy")
+        assert not raised and other.to_bytes() == snap.to_bytes()
     assert snap.steps == 0 and snap.time == 0.0
 
 

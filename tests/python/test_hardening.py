@@ -654,7 +654,8 @@ calls = {
     "snapshot": lambda: f.snapshot(), "spawn_positions": lambda: f.spawn_positions,
     "step": lambda: f.step(), "steps": lambda: f.steps, "threads": lambda: f.threads,
     "time": lambda: f.time, "trim": lambda: f.trim(), "__repr__": lambda: repr(f),
-    "__len__": lambda: len(f),
+    "__len__": lambda: len(f), "first_index": lambda: f.first_index,
+    "fleet_size": lambda: f.fleet_size, "world_sizes": lambda: f.world_sizes,
 }
 calls["contacts"] = lambda: f.contacts
 obj, long_call = f, lambda: f.step(n=2**40)

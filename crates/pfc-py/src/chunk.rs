@@ -18,6 +18,7 @@ use pfc_core::controls::ControlInputs;
 use pfc_core::math::{Real, Vec3};
 use pfc_rapier::world::{AircraftId, World};
 use pyo3::prelude::*;
+use rayon::prelude::*;
 
 use crate::arrays;
 use crate::error::{Error, Result};
@@ -242,6 +243,35 @@ impl Chunk {
             );
         }
         Ok(())
+    }
+}
+
+/// One `pass` over every chunk, in parallel on `pool` (rayon's global pool when `None`), each
+/// with its rows of the `(controls, observations, signals)` arrays (`s_cols` signals a row).
+pub(crate) fn run_parallel(
+    chunks: &mut [Chunk],
+    pool: Option<&rayon::ThreadPool>,
+    (controls, obs, sig): (&[f32], &mut [f32], &mut [f32]),
+    s_cols: usize,
+    pass: Pass,
+) -> Result<()> {
+    let mut work: Vec<Work<'_>> = Vec::with_capacity(chunks.len());
+    let (mut c_rest, mut o_rest, mut s_rest) = (controls, obs, sig);
+    for chunk in chunks.iter_mut() {
+        let k = chunk.count;
+        let (c, cr) = c_rest.split_at(k * CTRL);
+        let (o, or) = o_rest.split_at_mut(k * OBS);
+        let (s, sr) = s_rest.split_at_mut(k * s_cols);
+        (c_rest, o_rest, s_rest) = (cr, or, sr);
+        work.push((chunk, c, o, s));
+    }
+    let job = move || {
+        work.into_par_iter()
+            .try_for_each(|(chunk, c, o, s)| chunk.run(c, o, s, pass))
+    };
+    match pool {
+        Some(p) => p.install(job),
+        None => job(),
     }
 }
 

@@ -1,8 +1,11 @@
 //! `pfc.Fleet`: N aircraft of one type stepped per call, in parallel, for reinforcement learning.
 //!
 //! The aircraft are split into contiguous chunks, one rapier world per chunk, at least
-//! [`WORLDS_PER_THREAD`] chunks per thread and at most [`MAX_AIRCRAFT_PER_WORLD`] aircraft each; `step` releases the interpreter and steps the worlds on
-//! rayon's threads (the global pool, or a pool of its own with `threads=`). Aircraft never collide with each other (a
+//! [`fleet_shard::WORLDS_PER_THREAD`] chunks per thread and at most
+//! [`fleet_shard::MAX_AIRCRAFT_PER_WORLD`] aircraft each
+//! (see [`crate::fleet_shard`], also for a Fleet that is one shard of a larger fleet); `step`
+//! releases the interpreter and steps the worlds on rayon's threads (the global pool, or a pool
+//! of its own with `threads=`). Aircraft never collide with each other (a
 //! pfc-rapier rule), so an aircraft flies exactly as it would alone: aircraft `i` of
 //! `Fleet(seed=s)` in flight is bit-identical to the single aircraft of `Sim(seed=s + i)` started in
 //! the same state (see [`crate::flight`] for the gust seeds; on the ground rapier's contact solver
@@ -41,30 +44,20 @@ use pfc_core::wind::ConstantWind;
 use pfc_rapier::world::Spawn;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PySlice, PyTuple};
-use rayon::prelude::*;
 
 use crate::arrays;
 use crate::busy;
-use crate::chunk::{self, Buffers, CONTROL_COLUMNS, CTRL, Chunk, OBS, Pass, Work, grid_offset};
+use crate::chunk::{self, Buffers, CTRL, Chunk, OBS, Pass, grid_offset};
 use crate::contacts;
 use crate::definition;
 use crate::error::{Error, Result, guard, guard_py};
 use crate::fleet_args;
+use crate::fleet_shard;
 use crate::fleet_trim::{self, DEFAULT_AIRSPEED_MS, DEFAULT_ALTITUDE_M, PerRow};
 use crate::flight::{self, Locked};
 use crate::signals;
-use crate::snapshot::Snapshot;
+use crate::snapshot::{self, Kind, Owner, Snapshot};
 use crate::wind::{self, WindArg};
-
-/// Worlds per thread: a few chunks per thread let rayon's work stealing even out a core that
-/// another process is using, at the cost of one small rapier world each.
-pub(crate) const WORLDS_PER_THREAD: usize = 4;
-
-/// Most aircraft in one world. Each world's rapier step has a fixed cost (about as much as three
-/// aircraft), and rapier's per-body cost grows a little with the world: counted in instructions
-/// (callgrind, 1024 trainers in flight, one thread) a Fleet is cheapest with worlds of 64
-/// (32: +12 %; 128, 256 and 1024: +2 to +3 %), and smaller worlds also stay in the caches.
-pub(crate) const MAX_AIRCRAFT_PER_WORLD: usize = 64;
 
 /// Aircraft-steps in one pass of a long `step` between two checks for Ctrl-C. A trainer's
 /// aircraft-step in flight takes about 0.87 µs of one core, so a pass of 2¹⁶ runs for about 28 ms
@@ -89,6 +82,10 @@ pub(crate) struct Fleet {
     n: usize,
     dt: Real,
     seed: u64,
+    /// Aircraft 0 is aircraft `first_index` of the whole fleet ([`crate::fleet_shard`]).
+    first_index: usize,
+    /// The whole fleet's size when this Fleet is a shard of it.
+    fleet_size: Option<usize>,
     ccd: bool,
     wind: Vec3,
     threads: usize,
@@ -106,21 +103,39 @@ pub(crate) struct Fleet {
 }
 
 impl Fleet {
+    /// The start of aircraft `i`: that of aircraft `first_index + i` of the whole fleet.
     fn spawn(&self, i: usize) -> Spawn {
-        flight::spawn_on_ground(&self.aircraft, grid_offset(i, self.n))
-            .gust_seed(flight::fleet_gust_seed(self.seed, i))
+        let g = self.first_index + i;
+        let offset = grid_offset(g, self.fleet_size.unwrap_or(self.n));
+        flight::spawn_on_ground(&self.aircraft, offset)
+            .gust_seed(flight::fleet_gust_seed(self.seed, g))
+    }
+
+    /// The aircraft count of each world ([`fleet_shard::world_sizes`]).
+    fn layout(&self) -> Vec<usize> {
+        fleet_shard::world_sizes(self.n, self.threads, self.first_index, self.fleet_size)
+    }
+
+    /// What a snapshot of this Fleet must match to be restored into it.
+    fn owner(&self) -> Owner {
+        Owner {
+            kind: Kind::Fleet,
+            aircraft: self.n,
+            dt: self.dt,
+            ccd: self.ccd,
+            fingerprint: snapshot::fingerprint([self.aircraft.def()]),
+            wind: [self.wind.x, self.wind.y, self.wind.z],
+            first_index: self.first_index,
+            fleet_size: self.fleet_size,
+        }
     }
 
     /// Fresh worlds with every aircraft at its start.
     fn build(&self) -> Vec<Chunk> {
-        let worlds = (WORLDS_PER_THREAD * self.threads)
-            .max(self.n.div_ceil(MAX_AIRCRAFT_PER_WORLD))
-            .clamp(1, self.n.max(1));
-        let (base, extra) = (self.n / worlds, self.n % worlds);
-        let mut chunks = Vec::with_capacity(worlds);
+        let sizes = self.layout();
+        let mut chunks = Vec::with_capacity(sizes.len());
         let mut first = 0;
-        for k in 0..worlds {
-            let count = base + usize::from(k < extra);
+        for count in sizes {
             let mut world = flight::new_world(self.dt, self.seed, self.ccd);
             world.set_weather(Box::new(ConstantWind(self.wind)));
             for i in first..first + count {
@@ -166,34 +181,11 @@ impl Fleet {
         fleet_args::indices(indices, self.n)
     }
 
-    /// One `pass` over every world, in parallel, each with its rows of the arrays.
-    fn run_parallel(
-        &mut self,
-        controls: &[f32],
-        obs: &mut [f32],
-        sig: &mut [f32],
-        pass: Pass,
-    ) -> Result<()> {
+    /// One `pass` over every world, in parallel ([`chunk::run_parallel`]).
+    fn run_parallel(&mut self, c: &[f32], o: &mut [f32], s: &mut [f32], pass: Pass) -> Result<()> {
         let s_cols = self.signal_columns.len();
-        let chunks = self.chunks.get_mut();
-        let mut work: Vec<Work<'_>> = Vec::new();
-        let (mut c_rest, mut o_rest, mut s_rest) = (controls, obs, sig);
-        for chunk in chunks.iter_mut() {
-            let k = chunk.count;
-            let (c, cr) = c_rest.split_at(k * CTRL);
-            let (o, or) = o_rest.split_at_mut(k * OBS);
-            let (s, sr) = s_rest.split_at_mut(k * s_cols);
-            (c_rest, o_rest, s_rest) = (cr, or, sr);
-            work.push((chunk, c, o, s));
-        }
-        let job = move || {
-            work.into_par_iter()
-                .try_for_each(|(chunk, c, o, s)| chunk.run(c, o, s, pass))
-        };
-        match &self.pool {
-            Some(p) => p.install(job),
-            None => job(),
-        }
+        let pool = self.pool.as_deref();
+        chunk::run_parallel(self.chunks.get_mut(), pool, (c, o, s), s_cols, pass)
     }
 
     /// `step`: the controls in `ctrl` (read, checked and clamped), then `n` steps in passes of
@@ -240,8 +232,8 @@ impl Fleet {
 #[pymethods]
 impl Fleet {
     #[new]
-    #[pyo3(signature = (aircraft=None, n=1024, *, dt=1.0/120.0, seed=0, threads=None, wind=None, ccd=true),
-           text_signature = "(aircraft='trainer', n=1024, *, dt=0.008333333333333333, seed=0, threads=None, wind=None, ccd=True)")]
+    #[pyo3(signature = (aircraft=None, n=1024, *, dt=1.0/120.0, seed=0, threads=None, wind=None, ccd=true, first_index=0, fleet_size=None),
+           text_signature = "(aircraft='trainer', n=1024, *, dt=0.008333333333333333, seed=0, threads=None, wind=None, ccd=True, first_index=0, fleet_size=None)")]
     #[allow(clippy::too_many_arguments)]
     fn new(
         py: Python<'_>,
@@ -252,6 +244,8 @@ impl Fleet {
         threads: Option<i64>,
         wind: Option<&Bound<'_, PyAny>>,
         ccd: bool,
+        first_index: i64,
+        fleet_size: Option<i64>,
     ) -> PyResult<Self> {
         let wind = match wind::parse(wind)? {
             WindArg::Constant(v) => v,
@@ -264,7 +258,7 @@ impl Fleet {
                 .into());
             }
         };
-        let (a, n, dt, seed, threads, pool) = guard(|| {
+        let (a, n, dt, seed, (first_index, fleet_size), threads, pool) = guard(|| {
             let a = match aircraft {
                 Some(obj) => Arc::new(definition::aircraft(obj)?.1),
                 None => Arc::new(pfc_rapier::presets::trainer()),
@@ -272,8 +266,9 @@ impl Fleet {
             let n = fleet_args::n_arg(n)?;
             let dt = flight::dt_arg(dt)?;
             let seed = flight::seed_arg(seed)?;
+            let shard = fleet_shard::shard_args(first_index, fleet_size, n)?;
             let (threads, pool) = fleet_args::threads_arg(threads)?;
-            Ok((a, n, dt, seed, threads, pool.map(Arc::new)))
+            Ok((a, n, dt, seed, shard, threads, pool.map(Arc::new)))
         })?;
         let signal_columns: Vec<String> = signals::names_and_units(a.engine_count())
             .into_iter()
@@ -295,6 +290,8 @@ impl Fleet {
             n,
             dt,
             seed,
+            first_index,
+            fleet_size,
             ccd,
             wind,
             threads,
@@ -414,7 +411,8 @@ impl Fleet {
 
     /// Start again: every aircraft (or only those in `indices`: integers, or a boolean mask of
     /// length N) back on its grid spot at rest, its
-    /// controls zeroed; `seed` changes the gust seeds (aircraft i gets the phase of seed + i).
+    /// controls zeroed; `seed` changes the gust seeds (aircraft i gets the phase of
+    /// seed + first_index + i).
     #[pyo3(signature = (indices=None, *, seed=None))]
     fn reset(
         slf: &Bound<'_, Self>,
@@ -466,40 +464,8 @@ impl Fleet {
         let mut this = busy::write(slf)?;
         let this = &mut *this;
         let which = this.indices(indices)?;
-        let k = which.len();
-        let p = position
-            .map(|a| arrays::rows("position", a, k, 3))
-            .transpose()?;
-        let v = velocity
-            .map(|a| arrays::rows("velocity", a, k, 3))
-            .transpose()?;
-        let q = attitude
-            .map(|a| arrays::rows("attitude", a, k, 4))
-            .transpose()?;
-        let w = angular_velocity
-            .map(|a| arrays::rows("angular_velocity", a, k, 3))
-            .transpose()?;
-        let v3 = |x: &Option<Vec<f32>>, r: usize| {
-            x.as_ref()
-                .map(|x| Vec3::new(x[3 * r], x[3 * r + 1], x[3 * r + 2]))
-        };
-        // Every row is checked before any aircraft moves: a rejected call leaves the Fleet as it was.
-        let mut rows = Vec::with_capacity(k);
-        for r in 0..k {
-            let attitude = match &q {
-                Some(q) => Some(arrays::quat_from(
-                    &format!("attitude[{r}]"),
-                    [q[4 * r], q[4 * r + 1], q[4 * r + 2], q[4 * r + 3]].map(f64::from),
-                )?),
-                None => None,
-            };
-            rows.push(flight::StateArgs {
-                position: v3(&p, r),
-                velocity: v3(&v, r),
-                attitude,
-                angular_velocity: v3(&w, r),
-            });
-        }
+        let rows =
+            fleet_args::state_rows(which.len(), position, velocity, attitude, angular_velocity)?;
         let mut bufs = this.buffers(slf.py(), false)?;
         guard(|| {
             for (args, &i) in rows.iter().zip(&which) {
@@ -511,24 +477,13 @@ impl Fleet {
         Ok(this.refresh(&mut bufs)?)
     }
 
-    /// The exact state of every aircraft and the controls, for `restore`. The controls in force
-    /// must be finite (`restore` puts them back and the next step would refuse them).
+    /// The exact state of every aircraft, the controls and the seed, for `restore`. The controls
+    /// in force must be finite (`restore` puts them back and the next step would refuse them).
     fn snapshot(slf: &Bound<'_, Self>) -> PyResult<Snapshot> {
         let this = busy::read(slf)?;
         let mut controls = Vec::new();
         chunk::read_controls(this.controls.bind(slf.py()), this.n, &mut controls)?;
-        if let Some(k) = controls.iter().position(|v| !v.is_finite()) {
-            let (i, c) = (k / CTRL, k % CTRL);
-            return Err(Error::Snapshot {
-                reason: format!(
-                    "cannot save the controls in force: aircraft {i}'s {} (controls[{i}, {c}]) \
-                     is {}; set it to a finite value first",
-                    CONTROL_COLUMNS[c],
-                    arrays::py_float(f64::from(controls[k]))
-                ),
-            }
-            .into());
-        }
+        fleet_args::check_saveable(&controls)?;
         Ok(guard(|| {
             let worlds = this
                 .chunks
@@ -536,26 +491,35 @@ impl Fleet {
                 .iter()
                 .map(|c| c.world.snapshot())
                 .collect();
-            Ok(Snapshot::many(worlds, this.uid, this.n, controls))
+            let (uid, owner) = (this.uid, this.owner());
+            Ok(Snapshot::new(worlds, uid, owner, this.seed, controls))
         })?)
     }
 
-    /// Return to a snapshot of this Fleet; the run continues bit-identically.
+    /// Return to a snapshot of this Fleet, or one read back with `Snapshot.from_bytes` from a
+    /// Fleet of the same aircraft, n, dt, ccd, wind, first_index and fleet_size (and so the same
+    /// worlds); the run continues bit-identically.
     fn restore(slf: &Bound<'_, Self>, snapshot: PyRef<'_, Snapshot>) -> PyResult<()> {
         let mut this = busy::write(slf)?;
         let this = &mut *this;
         let mut bufs = this.buffers(slf.py(), true)?;
         guard(|| {
-            snapshot.check("Fleet", this.uid, this.n)?;
-            let chunks = this.chunks.get_mut();
-            if snapshot.worlds().len() != chunks.len() || snapshot.extra().len() != this.n * CTRL {
+            snapshot.check(this.uid, &this.owner())?;
+            let sizes: Vec<usize> = snapshot.worlds().iter().map(|w| w.aircraft()).collect();
+            if sizes != this.layout() {
                 return Err(Error::Snapshot {
-                    reason: "the snapshot's worlds or controls do not match this Fleet's".into(),
+                    reason: format!(
+                        "the snapshot's worlds hold {sizes:?} aircraft, this Fleet's {:?}: a \
+                         Fleet's worlds depend on its threads (see world_sizes); build it with \
+                         the threads of the Fleet that took the snapshot",
+                        this.layout()
+                    ),
                 });
             }
-            for (c, w) in chunks.iter_mut().zip(snapshot.worlds()) {
+            for (c, w) in this.chunks.get_mut().iter_mut().zip(snapshot.worlds()) {
                 c.world.restore(w);
             }
+            this.seed = snapshot.seed();
             Ok(())
         })?;
         bufs.controls()?.copy_from_slice(snapshot.extra());
@@ -650,10 +614,28 @@ impl Fleet {
         Ok(busy::read(slf)?.dt as f64)
     }
 
-    /// The seed: aircraft i has the gust phase of `Sim(seed=seed + i)`.
+    /// The seed: aircraft i has the gust phase of `Sim(seed=seed + first_index + i)`.
     #[getter]
     fn seed(slf: &Bound<'_, Self>) -> PyResult<u64> {
         Ok(busy::read(slf)?.seed)
+    }
+
+    /// Aircraft 0 of this Fleet is aircraft `first_index` of the whole fleet (0 unless a shard).
+    #[getter]
+    fn first_index(slf: &Bound<'_, Self>) -> PyResult<usize> {
+        Ok(busy::read(slf)?.first_index)
+    }
+
+    /// The size of the whole fleet this Fleet is a shard of (`None`: it is the whole fleet).
+    #[getter]
+    fn fleet_size(slf: &Bound<'_, Self>) -> PyResult<Option<usize>> {
+        Ok(busy::read(slf)?.fleet_size)
+    }
+
+    /// The aircraft count of each of its rapier worlds, in index order (see docs/python.md).
+    #[getter]
+    fn world_sizes<'py>(slf: &Bound<'py, Self>) -> PyResult<Bound<'py, PyTuple>> {
+        PyTuple::new(slf.py(), busy::read(slf)?.layout())
     }
 
     /// Continuous collision detection on the aircraft (see `Fleet(ccd=)`).
@@ -691,8 +673,12 @@ impl Fleet {
 
     fn __repr__(slf: &Bound<'_, Self>) -> PyResult<String> {
         let this = busy::read(slf)?;
+        let shard = match this.fleet_size {
+            Some(s) => format!(", first_index={}, fleet_size={s}", this.first_index),
+            None => String::new(),
+        };
         Ok(format!(
-            "Fleet(aircraft={:?}, n={}, seed={}, dt={}, threads={})",
+            "Fleet(aircraft={:?}, n={}, seed={}, dt={}, threads={}{shard})",
             this.aircraft.def().name,
             this.n,
             this.seed,

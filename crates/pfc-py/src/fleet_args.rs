@@ -1,5 +1,5 @@
-//! The checked arguments of `pfc.Fleet`: its size, its threads, the `controls` of `step` and the
-//! `indices=` of its methods.
+//! The checked arguments of `pfc.Fleet`: its size, its threads, the `controls` of `step`, the
+//! `indices=` of its methods, the rows of `set_state`, and the controls a snapshot saves.
 //!
 //! Every limit is checked before anything is allocated or changed, so a refused call raises an
 //! `ArgumentError` naming the argument and leaves the Fleet (or the interpreter) as it was,
@@ -9,9 +9,12 @@
 use numpy::{PyArray2, PyArrayMethods, PyUntypedArrayMethods};
 use pyo3::prelude::*;
 
+use pfc_core::math::Vec3;
+
 use crate::arrays;
-use crate::chunk::CTRL;
+use crate::chunk::{CONTROL_COLUMNS, CTRL};
 use crate::error::{Error, Result};
+use crate::flight::StateArgs;
 
 /// Most aircraft in one Fleet. Each aircraft holds a rapier body and its colliders, its share of
 /// a world and its rows of the float32 arrays, a few kilobytes in all: 2²⁰ aircraft already take
@@ -143,4 +146,63 @@ pub(crate) fn indices(indices: Option<&Bound<'_, PyAny>>, n: usize) -> Result<Ve
             }
         })
         .collect()
+}
+
+/// The `k` rows of a `Fleet.set_state` call: `position`, `velocity`, `angular_velocity` `[k, 3]`
+/// and `attitude` `[k, 4]` (x, y, z, w), each optional; every row is checked here, before any
+/// aircraft moves.
+pub(crate) fn state_rows(
+    k: usize,
+    position: Option<&Bound<'_, PyAny>>,
+    velocity: Option<&Bound<'_, PyAny>>,
+    attitude: Option<&Bound<'_, PyAny>>,
+    angular_velocity: Option<&Bound<'_, PyAny>>,
+) -> Result<Vec<StateArgs>> {
+    let rows3 = |name: &str, a: Option<&Bound<'_, PyAny>>| {
+        a.map(|a| arrays::rows(name, a, k, 3)).transpose()
+    };
+    let p = rows3("position", position)?;
+    let v = rows3("velocity", velocity)?;
+    let q = attitude
+        .map(|a| arrays::rows("attitude", a, k, 4))
+        .transpose()?;
+    let w = rows3("angular_velocity", angular_velocity)?;
+    let v3 = |x: &Option<Vec<f32>>, r: usize| {
+        x.as_ref()
+            .map(|x| Vec3::new(x[3 * r], x[3 * r + 1], x[3 * r + 2]))
+    };
+    let mut rows = Vec::with_capacity(k);
+    for r in 0..k {
+        let attitude = match &q {
+            Some(q) => Some(arrays::quat_from(
+                &format!("attitude[{r}]"),
+                [q[4 * r], q[4 * r + 1], q[4 * r + 2], q[4 * r + 3]].map(f64::from),
+            )?),
+            None => None,
+        };
+        rows.push(StateArgs {
+            position: v3(&p, r),
+            velocity: v3(&v, r),
+            attitude,
+            angular_velocity: v3(&w, r),
+        });
+    }
+    Ok(rows)
+}
+
+/// An error unless every value of the controls in force (`[N, 7]`, row by row) is finite: a
+/// snapshot saves them, and the first step after `restore` would refuse a non-finite one.
+pub(crate) fn check_saveable(controls: &[f32]) -> Result<()> {
+    let Some(k) = controls.iter().position(|v| !v.is_finite()) else {
+        return Ok(());
+    };
+    let (i, c) = (k / CTRL, k % CTRL);
+    Err(Error::Snapshot {
+        reason: format!(
+            "cannot save the controls in force: aircraft {i}'s {} (controls[{i}, {c}]) is {}; \
+             set it to a finite value first",
+            CONTROL_COLUMNS[c],
+            arrays::py_float(f64::from(controls[k]))
+        ),
+    })
 }

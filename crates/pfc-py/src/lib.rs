@@ -22,9 +22,10 @@
 //! | `sim.rs` | `Sim` |
 //! | `chunk.rs` | one world of a `Fleet`; `OBSERVATION_COLUMNS`, `CONTROL_COLUMNS` |
 //! | `fleet.rs` | `Fleet` |
+//! | `fleet_shard.rs` | how a `Fleet` splits into worlds; a shard of a larger fleet (`first_index`, `fleet_size`) |
 //! | `fleet_args.rs`, `fleet_trim.rs` | `Fleet`'s checked arguments; `Fleet.trim(indices=)` and `Fleet.set_wind` |
 //! | `contacts.rs` | `Sim.contacts` and `Fleet.contacts`: touchdown and crash events |
-//! | `snapshot.rs` | `Snapshot` |
+//! | `snapshot.rs`, `snapshot_bytes.rs` | `Snapshot`: where it restores; its bytes (`to_bytes`, `from_bytes`, pickle) |
 //! | `pilot.rs` | `Pilot`, pfc-rapier's scripted mission |
 //!
 //! Nothing in the crate is public: Python reaches the classes and functions through pyo3's
@@ -43,12 +44,14 @@ mod definition;
 mod error;
 mod fleet;
 mod fleet_args;
+mod fleet_shard;
 mod fleet_trim;
 mod flight;
 mod pilot;
 mod signals;
 mod sim;
 mod snapshot;
+mod snapshot_bytes;
 mod wind;
 
 use pyo3::prelude::*;

@@ -32,7 +32,7 @@ use crate::definition;
 use crate::error::{Error, Result, guard, guard_py};
 use crate::flight::{self, ControlArgs, Entry, Locked, StateArgs};
 use crate::signals;
-use crate::snapshot::Snapshot;
+use crate::snapshot::{self, Kind, Owner, Snapshot};
 use crate::wind::{self, ErrorSlot, WindArg};
 
 /// From this many steps per call on, `step` releases the interpreter while it works.
@@ -68,6 +68,20 @@ impl Sim {
             world.spawn(e.aircraft.clone(), &e.spawn);
         }
         world
+    }
+
+    /// What a snapshot of this Sim must match to be restored into it.
+    fn owner(&self) -> Owner {
+        Owner {
+            kind: Kind::Sim,
+            aircraft: self.entries.len(),
+            dt: self.dt,
+            ccd: self.ccd,
+            fingerprint: snapshot::fingerprint(self.entries.iter().map(|e| e.aircraft.def())),
+            wind: [0.0; 3],
+            first_index: 0,
+            fleet_size: None,
+        }
     }
 
     /// The id of aircraft index `aircraft`, checked.
@@ -646,24 +660,29 @@ impl Sim {
         Ok(())
     }
 
-    /// The exact state of the simulation, for `restore`.
+    /// The exact state of the simulation and its seed, for `restore`.
     fn snapshot(slf: &Bound<'_, Self>) -> PyResult<Snapshot> {
         let this = busy::read(slf)?;
         Ok(guard(|| {
+            let world = vec![this.world.get().snapshot()];
             Ok(Snapshot::new(
-                this.world.get().snapshot(),
+                world,
                 this.uid,
-                this.entries.len(),
+                this.owner(),
+                this.seed,
+                Vec::new(),
             ))
         })?)
     }
 
-    /// Return to a snapshot of this simulation; the run continues bit-identically.
+    /// Return to a snapshot of this simulation, or one read back with `Snapshot.from_bytes`
+    /// from a Sim of the same aircraft, `dt` and `ccd`; the run continues bit-identically.
     fn restore(slf: &Bound<'_, Self>, snapshot: PyRef<'_, Snapshot>) -> PyResult<()> {
         let mut this = busy::write(slf)?;
         Ok(guard(|| {
-            snapshot.check("Sim", this.uid, this.entries.len())?;
+            snapshot.check(this.uid, &this.owner())?;
             this.world.get_mut().restore(snapshot.world());
+            this.seed = snapshot.seed();
             Ok(())
         })?)
     }

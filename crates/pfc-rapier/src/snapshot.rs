@@ -252,6 +252,11 @@ impl WorldSnapshot {
     pub fn steps(&self) -> u64 {
         self.steps
     }
+
+    /// Number of aircraft in the world.
+    pub fn aircraft(&self) -> usize {
+        self.slots.iter().flatten().count()
+    }
 }
 
 /// The first 8 bytes of every snapshot file.
@@ -421,9 +426,10 @@ impl WorldSnapshot {
     }
 }
 
-/// 64-bit FNV-1a (offset basis 0xcbf29ce484222325, prime 0x100000001b3).
+/// 64-bit FNV-1a (offset basis 0xcbf29ce484222325, prime 0x100000001b3): the checksum of
+/// [`WorldSnapshot::to_bytes`], public so that a format wrapping these bytes can use the same one.
 #[cfg(feature = "serde")]
-fn fnv1a64(bytes: &[u8]) -> u64 {
+pub fn fnv1a64(bytes: &[u8]) -> u64 {
     const OFFSET_BASIS: u64 = 0xcbf2_9ce4_8422_2325;
     const PRIME: u64 = 0x0000_0100_0000_01b3;
     bytes
