@@ -289,3 +289,23 @@ def test_refuses_flipped_bits(where: str) -> None:
 def test_from_bytes_names_its_argument() -> None:
     with pytest.raises(pfc.ArgumentError, match=r"^data: expected bytes or bytearray .* got str$"):
         pfc.Snapshot.from_bytes("PFCPYSN")  # type: ignore[arg-type]
+
+
+def test_every_flipped_bit_and_every_truncation_is_refused() -> None:
+    """A Sim's snapshot (about 3 kB): a bit flipped in any byte fails the checksum, or the magic,
+    version or length check before it; any prefix fails the length check; never an
+    InternalError or a snapshot of garbage."""
+    data = pfc.Sim().snapshot().to_bytes()
+    first_check = {
+        range(0, 8): "not a pfc snapshot",
+        range(8, 12): "snapshot format version",
+        range(12, 20): "snapshot: ",  # a wrong body length: truncated or oversized
+    }
+    for i in range(len(data)):
+        message = refusal(flip(data, i, bit=i % 8))
+        expected = next((m for r, m in first_check.items() if i in r), "corrupted snapshot")
+        assert expected in message, (i, message)
+        if 12 <= i < 20:
+            assert "truncated snapshot" in message or "oversized snapshot" in message, (i, message)
+    for n in range(len(data)):
+        assert "truncated snapshot" in refusal(data[:n]), n

@@ -46,8 +46,11 @@
 //! **Aircraft definitions.** Each aircraft is saved as its [`pfc_core::aircraft::AircraftDef`] and
 //! validated again on load ([`pfc_core::aircraft::AircraftDef::validate`]), so the loaded
 //! [`pfc_core::aircraft::Aircraft`] is the one the definition gives today; a definition that no
-//! longer validates fails with `SnapshotError::Definition`. Aircraft that shared one
-//! `Arc<Aircraft>` get one each (equal values).
+//! longer validates fails with `SnapshotError::Definition`. Validating a definition builds its
+//! tables (about 8 ms for the trainer), so each thread remembers the last
+//! `shared_aircraft::MEMO_LEN` definitions it validated, keyed by their exact postcard bytes:
+//! aircraft with the same definition get one shared `Arc<Aircraft>`, validated once (a world of
+//! 64 trainers loads in one validation, not 64), and the same value as a fresh validation.
 //!
 //! **Floats.** postcard writes every `f32`/`f64` as its bits, so a round trip is bit-exact, NaN
 //! payloads included (the inputs are the only place a NaN can sit: the caller's controls are
@@ -454,6 +457,16 @@ pub(crate) mod shared_aircraft {
         static DEFINITION_ERROR: RefCell<Option<DefinitionError>> = const { RefCell::new(None) };
     }
 
+    /// Validated definitions remembered per thread: a snapshot holds one aircraft type or a few,
+    /// and 8 cover a mixed scene while bounding what a thread holds on to.
+    pub(crate) const MEMO_LEN: usize = 8;
+
+    std::thread_local! {
+        /// The last [`MEMO_LEN`] definitions validated on this thread, oldest first: their
+        /// postcard bytes and the aircraft they gave.
+        static MEMO: RefCell<Vec<(Vec<u8>, Arc<Aircraft>)>> = const { RefCell::new(Vec::new()) };
+    }
+
     /// Take (and clear) the last definition error of this thread.
     pub(super) fn take_definition_error() -> Option<DefinitionError> {
         DEFINITION_ERROR.with(|c| c.borrow_mut().take())
@@ -465,8 +478,30 @@ pub(crate) mod shared_aircraft {
 
     pub(crate) fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<Arc<Aircraft>, D::Error> {
         let def = AircraftDef::deserialize(d)?;
+        // The exact bytes (floats as bits), not `==`: -0.0 == 0.0, but may not validate the same.
+        let key = postcard::to_allocvec(&def).ok();
+        if let Some(hit) = key.as_ref().and_then(|k| {
+            MEMO.with(|m| {
+                let m = m.borrow();
+                m.iter().find(|(mk, _)| mk == k).map(|(_, a)| a.clone())
+            })
+        }) {
+            return Ok(hit);
+        }
         match def.validate() {
-            Ok(a) => Ok(Arc::new(a)),
+            Ok(a) => {
+                let a = Arc::new(a);
+                if let Some(k) = key {
+                    MEMO.with(|m| {
+                        let mut m = m.borrow_mut();
+                        if m.len() == MEMO_LEN {
+                            m.remove(0);
+                        }
+                        m.push((k, a.clone()));
+                    });
+                }
+                Ok(a)
+            }
             Err(e) => {
                 let msg = format!("the aircraft definition no longer validates: {e}");
                 DEFINITION_ERROR.with(|c| *c.borrow_mut() = Some(e));
