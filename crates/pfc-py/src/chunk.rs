@@ -1,6 +1,6 @@
 //! One world of a `Fleet` and the aircraft it holds, and the layout of the Fleet's arrays.
 //!
-//! A `Fleet` splits its N aircraft into contiguous chunks (see `fleet.rs` for how many); each
+//! A `Fleet` splits its N aircraft into contiguous chunks (see `fleet_shard.rs` for how many); each
 //! chunk steps its own rapier world and writes its rows of the controls, observations and signals
 //! arrays. Every aircraft of a chunk has the world id `j` of its row `j` within the chunk.
 //!
