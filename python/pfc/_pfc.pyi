@@ -34,6 +34,7 @@ __all__ = [
     "aircraft_definition",
     "presets",
     "surface_coefficients",
+    "panel_corners",
     "wind_from",
     "attitude",
     "OBSERVATION_COLUMNS",
@@ -119,6 +120,14 @@ def surface_coefficients(
     """(cl, cd, cm) of one surface at each angle of attack (1-D float64 arrays).
 
     ``model`` is None (the surface's own), "spec" or "khan_nahon".
+    """
+
+def panel_corners(aircraft: _AircraftLike) -> npt.NDArray[np.float64]:
+    """Each panel's outline in the body frame, m: float64 ``[P, 4, 3]``, one row per panel in the
+    order of ``Sim.surfaces``, corners in outline order (centre +- half chord +- half span).
+
+    World corners are ``position + R(attitude) @ corner`` (``Sim.state``), the outline the magenta
+    lines of ``Sim.debug_lines`` draw at the last step's pose.
     """
 
 def wind_from(speed: float, from_deg: float) -> tuple[float, float, float]:

@@ -2,7 +2,9 @@
 
 ``pfc fly``   flies the scripted mission (takeoff, climb, turn, cruise; ``pfc.Pilot.DEFAULTS``)
               with pfc-rapier's pilot, prints the main signals once per simulated second, and writes a
-              plot (matplotlib) and optionally a CSV of the flight.
+              plot (matplotlib) and optionally a CSV of the flight. ``--rerun flight.rrd`` also
+              writes a 3D replay (``pfc.replay``; ``--rerun`` alone spawns rerun's viewer), which
+              needs the ``viz`` extra: without it the command says how to get it and exits 2.
 ``pfc polar`` plots Cl, Cd and L/D of one surface over -180..180 degrees for both lift models,
               over the measured NACA 0015 section data (Sheldahl & Klimas 1981, Re = 160 000).
 
@@ -70,6 +72,10 @@ MAX_FLY_SECONDS = 86_400.0
 FLOAT32_MAX = float(np.finfo(np.float32).max)
 #: Exit code of a bad argument (argparse's) and of an error pfc raised.
 EXIT_USAGE = 2
+#: ``pfc fly --rerun`` with no file: stream to a viewer it spawns.
+RERUN_SPAWN = ""
+#: Default of ``pfc fly --rerun-every``: 30 records per simulated second at 1/120 s steps.
+RERUN_EVERY = 4
 #: Exit code after Ctrl-C (128 + SIGINT, the shell's convention).
 EXIT_INTERRUPTED = 130
 
@@ -206,6 +212,25 @@ def _plot(text: str) -> str:
     return text
 
 
+def _rrd(text: str) -> str:
+    """A ``--rerun`` file: writable (``_output``) and named ``.rrd``, as rerun's viewer opens."""
+    _output(text)
+    if Path(text).suffix.lower() != ".rrd":
+        raise argparse.ArgumentTypeError(f"cannot record to {text!r}: the file name must end in .rrd")
+    return text
+
+
+def _every(text: str) -> int:
+    """A positive step count (``--rerun-every``)."""
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected an integer, got {text!r}") from None
+    if value < 1:
+        raise argparse.ArgumentTypeError(f"must be a positive integer, got {text}")
+    return value
+
+
 class _Parser(argparse.ArgumentParser):
     """argparse with its errors on one line, ``pfc fly: argument --seconds: ...``, exit code 2."""
 
@@ -226,9 +251,15 @@ def fly(
     seed: int = 0,
     echo: Callable[[str], None] = print,
     progress: bool = True,
+    recorder: Callable[[pfc.Sim], Any] | None = None,
 ) -> dict[str, np.ndarray]:
-    """Fly the scripted mission for ``seconds`` and return the samples (``FLY_COLUMNS``)."""
+    """Fly the scripted mission for ``seconds`` and return the samples (``FLY_COLUMNS``).
+
+    ``recorder``: called with the ``Sim`` before the flight, it returns an object whose
+    ``record()`` runs after every step and ``close()`` after the last (a ``pfc.replay.Recorder``).
+    """
     sim = pfc.Sim(aircraft, seed=seed, wind=wind)
+    rec = recorder(sim) if recorder is not None else None
     pilot = pfc.Pilot()
     steps_per_second = max(1, round(1.0 / sim.dt))
     sample_every = max(1, steps_per_second // SAMPLE_HZ)
@@ -245,6 +276,8 @@ def fly(
     for k in range(1, total_steps + 1):
         pilot.fly(sim)
         sim.step()
+        if rec is not None:
+            rec.record()
         if k % sample_every == 0 or k == total_steps:
             s = sim.signals
             p = sim.state["position"]
@@ -264,6 +297,8 @@ def fly(
                 bar.update(1.0)
     if bar is not None:
         bar.close()
+    if rec is not None:
+        rec.close()
     columns: dict[str, np.ndarray] = {}
     for j, name in enumerate(FLY_COLUMNS):
         values = [r[j] for r in rows]
@@ -330,11 +365,48 @@ def plot_flight(path: Path, flight: dict[str, np.ndarray], title: str) -> bool:
     return True
 
 
+def _rerun_recorder(target: str, every: int) -> Callable[[pfc.Sim], Any] | None:
+    """A ``fly`` recorder writing ``target`` (a file, or a spawned viewer for ``RERUN_SPAWN``),
+    or None when rerun is not installed."""
+    try:
+        from pfc.replay import Recorder, require_rerun
+
+        require_rerun()
+    except ImportError:
+        return None
+
+    def make(sim: pfc.Sim) -> Any:
+        if target == RERUN_SPAWN:
+            return Recorder(sim, spawn=True, every=every)
+        return Recorder(sim, target, every=every)
+
+    return make
+
+
 def _cmd_fly(args: argparse.Namespace) -> int:
     wind = _wind(args.wind) if args.wind else None
+    recorder = None
+    if args.rerun is not None:
+        recorder = _rerun_recorder(args.rerun, args.rerun_every)
+        if recorder is None:
+            from pfc.replay import VIZ_EXTRA_HINT
+
+            print(
+                f"pfc fly: --rerun needs rerun (the rerun-sdk package), which is not installed; "
+                f"for it: {VIZ_EXTRA_HINT}",
+                file=sys.stderr,
+            )
+            return EXIT_USAGE
     flight = fly(
-        args.aircraft, args.seconds, wind, seed=args.seed, progress=not args.no_progress
+        args.aircraft,
+        args.seconds,
+        wind,
+        seed=args.seed,
+        progress=not args.no_progress,
+        recorder=recorder,
     )
+    if args.rerun:
+        print(f"wrote {args.rerun} (every {args.rerun_every} steps)")
     if args.csv:
         write_flight_csv(Path(args.csv), flight)
         print(f"wrote {args.csv} ({len(flight['time'])} rows)")
@@ -494,6 +566,22 @@ def build_parser() -> argparse.ArgumentParser:
         "--csv",
         type=_output,
         help=f"CSV of the flight to write, columns {', '.join(FLY_COLUMNS)}",
+    )
+    f.add_argument(
+        "--rerun",
+        type=_rrd,
+        nargs="?",
+        const=RERUN_SPAWN,
+        metavar="FILE.rrd",
+        help="record a 3D replay to FILE.rrd for rerun's viewer; alone, spawn the viewer "
+        "(needs the viz extra: pip install 'pfc[viz]')",
+    )
+    f.add_argument(
+        "--rerun-every",
+        type=_every,
+        default=RERUN_EVERY,
+        metavar="K",
+        help=f"record every K-th step (default {RERUN_EVERY}: 30 per simulated second)",
     )
     f.add_argument("--no-progress", action="store_true", help="no progress bar")
     f.set_defaults(run=_cmd_fly)

@@ -17,6 +17,7 @@
 //! | `wind.rs` | the `wind` argument (vector, callable, object); `wind_from` |
 //! | `signals.rs` | signal names and units; `SIGNAL_UNITS` |
 //! | `aero.rs` | `surface_coefficients` (the core's `aero::coefficients`) |
+//! | `geometry.rs` | `panel_corners`: each panel's outline in the body frame, for viewers |
 //! | `arrays.rs` | vectors, quaternions `(x, y, z, w)` and `[N, k]` arrays in and out |
 //! | `flight.rs` | what `Sim` and `Fleet` share: spawning, trim, teleports, gust seeds |
 //! | `sim.rs` | `Sim` |
@@ -45,6 +46,7 @@ mod fleet;
 mod fleet_args;
 mod fleet_trim;
 mod flight;
+mod geometry;
 mod pilot;
 mod signals;
 mod sim;
@@ -64,6 +66,7 @@ fn _pfc(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(definition::aircraft_definition, m)?)?;
     m.add_function(wrap_pyfunction!(definition::presets, m)?)?;
     m.add_function(wrap_pyfunction!(aero::surface_coefficients, m)?)?;
+    m.add_function(wrap_pyfunction!(geometry::panel_corners, m)?)?;
     m.add_function(wrap_pyfunction!(wind::wind_from, m)?)?;
     m.add_function(wrap_pyfunction!(flight::attitude_quat, m)?)?;
     m.add(

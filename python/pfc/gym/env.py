@@ -31,6 +31,7 @@ from gymnasium import spaces
 import pfc
 
 from .registry import task_class
+from .rendering import FRAME_SIZE, RENDER_MODES, Renderer
 from .tasks import ACTION_AXES, Flight, HeadingHold, Task
 
 #: The action axes of HeadingHold and Waypoints: pitch, roll, yaw, throttle (a task's
@@ -173,9 +174,13 @@ class FixedWingEnv(gymnasium.Env[np.ndarray, np.ndarray]):
     ``wind``. ``start_trimmed=False`` starts each episode with the engine at rest instead of
     trimmed (:mod:`pfc.gym.tasks`). The episode length is set by the registry's
     ``max_episode_steps`` (gymnasium's ``TimeLimit``).
+
+    ``render_mode``: None, ``"rgb_array"`` (``render()`` returns a chase-view frame of
+    ``render_size`` = (height, width) pixels) or ``"rerun"`` (every reset and step recorded to
+    ``rerun_path``, or to a spawned viewer); see :mod:`pfc.gym.rendering`.
     """
 
-    metadata = {"render_modes": []}
+    metadata = {"render_modes": RENDER_MODES, "render_fps": 10}
 
     def __init__(
         self,
@@ -189,6 +194,9 @@ class FixedWingEnv(gymnasium.Env[np.ndarray, np.ndarray]):
         wind: tuple[float, float, float] | None = None,
         max_crosswind: float | None = None,
         start_trimmed: bool = True,
+        render_mode: str | None = None,
+        render_size: tuple[int, int] = FRAME_SIZE,
+        rerun_path: str | None = None,
     ) -> None:
         super().__init__()
         self.sim = pfc.Sim(aircraft, wind=wind)
@@ -211,6 +219,12 @@ class FixedWingEnv(gymnasium.Env[np.ndarray, np.ndarray]):
         self.observation_space = spaces.Box(
             self.task.observation_low, self.task.observation_high, dtype=np.float32
         )
+        #: One frame per action: real time in a video.
+        self.metadata = {**self.metadata, "render_fps": 1.0 / (frame_skip * self.sim.dt)}
+        self._renderer = Renderer(
+            render_mode, self.sim, self.task, size=render_size, rerun_path=rerun_path
+        )
+        self.render_mode = self._renderer.mode
 
     @property
     def target_heading(self) -> float:
@@ -255,6 +269,7 @@ class FixedWingEnv(gymnasium.Env[np.ndarray, np.ndarray]):
         flight = self._flight()
         self.task.begin(np.array([0]), [ep], flight)
         self.steps = 0
+        self._renderer.after_step()
         return self.task.observe(flight)[0], scalar_info(self.task.info(), 0.0)
 
     def step(
@@ -274,4 +289,14 @@ class FixedWingEnv(gymnasium.Env[np.ndarray, np.ndarray]):
         flight = self._flight()
         obs = self.task.observe(flight)
         reward, terminated, info = self.task.evaluate(flight, obs)
+        self._renderer.after_step()
         return obs[0], float(reward[0]), bool(terminated[0]), False, scalar_info(info, self._time())
+
+    def render(self) -> Any:
+        """The chase-view frame (``render_mode="rgb_array"``), uint8 ``[H, W, 3]``; None
+        otherwise (``"rerun"`` sends what it buffered)."""
+        return self._renderer.render()
+
+    def close(self) -> None:
+        self._renderer.close()
+        super().close()

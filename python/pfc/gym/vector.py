@@ -34,7 +34,7 @@ step has ``time`` (the episode's time, s), ``success`` and the task's own keys.
 
 from __future__ import annotations
 
-from typing import Any
+from typing import Any, Sequence
 
 import numpy as np
 from gymnasium import spaces
@@ -46,6 +46,7 @@ import pfc
 
 from .env import Axes, LevelTrim, controls_of, trim_controls
 from .registry import task_class
+from .rendering import FRAME_SIZE, RENDER_MODES, Renderer
 from .tasks import Flight, HeadingHold, Task
 
 #: Largest seed the Fleet takes: sub-env seeds s .. s + N - 1 must fit in 64 bits.
@@ -79,10 +80,16 @@ class FixedWingVectorEnv(VectorEnv[np.ndarray, np.ndarray, np.ndarray]):
 
     The arguments are those of ``FixedWingEnv`` (``max_crosswind`` and ``start_trimmed``
     included), plus ``max_episode_steps`` (truncation; the task's default when None),
-    ``autoreset_mode`` and ``threads`` (the Fleet's).
+    ``autoreset_mode`` and ``threads`` (the Fleet's). ``render_mode``, ``render_size`` and
+    ``rerun_path`` are ``FixedWingEnv``'s, for the sub-envs ``render_envs`` (sub-env 0 by
+    default): ``render()`` returns a tuple of their frames (:mod:`pfc.gym.rendering`).
     """
 
-    metadata = {"render_modes": [], "autoreset_mode": AutoresetMode.NEXT_STEP}
+    metadata = {
+        "render_modes": RENDER_MODES,
+        "render_fps": 10,
+        "autoreset_mode": AutoresetMode.NEXT_STEP,
+    }
 
     def __init__(
         self,
@@ -100,6 +107,10 @@ class FixedWingVectorEnv(VectorEnv[np.ndarray, np.ndarray, np.ndarray]):
         max_episode_steps: int | None = None,
         autoreset_mode: AutoresetMode | str = AutoresetMode.NEXT_STEP,
         threads: int | None = None,
+        render_mode: str | None = None,
+        render_size: tuple[int, int] = FRAME_SIZE,
+        rerun_path: str | None = None,
+        render_envs: Sequence[int] = (0,),
     ) -> None:
         n = _positive_int("num_envs", num_envs)
         cls = task_class(task)
@@ -110,7 +121,10 @@ class FixedWingVectorEnv(VectorEnv[np.ndarray, np.ndarray, np.ndarray]):
             cls.max_episode_steps if max_episode_steps is None else max_episode_steps,
         )
         self.autoreset_mode = _autoreset_mode(autoreset_mode)
-        self.metadata = {**self.metadata, "autoreset_mode": self.autoreset_mode}
+        self.metadata = {
+            **self.metadata,
+            "autoreset_mode": self.autoreset_mode,
+        }
         self.airspeed = airspeed
         self.altitude = altitude
         self.wind = wind
@@ -139,6 +153,18 @@ class FixedWingVectorEnv(VectorEnv[np.ndarray, np.ndarray, np.ndarray]):
         self._elapsed = np.zeros(n, dtype=np.int64)
         self._autoreset = np.zeros(n, dtype=bool)
         self._all = np.arange(n)
+        rows = list(render_envs)
+        bad = [r for r in rows if not (isinstance(r, (int, np.integer)) and 0 <= r < n)]
+        if bad or not rows:
+            raise _argument_error(
+                "render_envs", f"expected sub-env indices in [0, {n}), got {rows!r}"
+            )
+        self._renderer = Renderer(
+            render_mode, self.fleet, self.task, size=render_size, rerun_path=rerun_path, rows=rows
+        )
+        self.render_mode = self._renderer.mode
+        #: One frame per action: real time in a video.
+        self.metadata["render_fps"] = 1.0 / (self.frame_skip * self.fleet.dt)
 
     # -- starting episodes -----------------------------------------------------------------
 
@@ -242,6 +268,7 @@ class FixedWingVectorEnv(VectorEnv[np.ndarray, np.ndarray, np.ndarray]):
             self._start(rows, seed=s)
         obs = self.task.observe(self._flight)
         infos = self._infos(self.task.info(), rows)
+        self._renderer.after_step()
         return obs, infos
 
     # -- stepping --------------------------------------------------------------------------
@@ -314,6 +341,7 @@ class FixedWingVectorEnv(VectorEnv[np.ndarray, np.ndarray, np.ndarray]):
         else:
             self._autoreset = done
         infos.update(self._masked(info, np.ones(self.num_envs, dtype=bool)))
+        self._renderer.after_step()
         return obs, reward, terminated, truncated, infos
 
     def _restart(self, rows: np.ndarray, obs: np.ndarray, info: dict[str, np.ndarray]) -> None:
@@ -341,5 +369,13 @@ class FixedWingVectorEnv(VectorEnv[np.ndarray, np.ndarray, np.ndarray]):
             out["_" + k] = mask.copy()
         return out
 
+    def render(self) -> tuple[np.ndarray, ...] | None:
+        """The chase-view frames of the sub-envs ``render_envs`` (``render_mode="rgb_array"``);
+        None otherwise (``"rerun"`` sends what it buffered)."""
+        out: tuple[np.ndarray, ...] | None = self._renderer.render()
+        return out
+
     def close_extras(self, **kwargs: Any) -> None:
-        """Nothing to release: the Fleet frees its worlds when the env is dropped."""
+        """Close the rerun recorder, if any; the Fleet frees its worlds when the env is
+        dropped."""
+        self._renderer.close()
