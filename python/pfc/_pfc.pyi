@@ -130,6 +130,16 @@ def panel_corners(aircraft: _AircraftLike) -> npt.NDArray[np.float64]:
     lines of ``Sim.debug_lines`` draw at the last step's pose.
     """
 
+def _record_row(
+    sim: Sim,
+    aircraft: int,
+    row: npt.NDArray[np.float64],
+    arrows: npt.NDArray[np.float32],
+) -> int:
+    """``pfc.replay``'s reader: one aircraft's position, attitude, wind and signals into ``row``
+    (float64, ``10 + len(sim.signals)``), its debug-draw arrows but the outlines and the wind into
+    ``arrows`` (float32 ``[M, 10]``: start, vector, RGBA); returns how many arrows it wrote."""
+
 def wind_from(speed: float, from_deg: float) -> tuple[float, float, float]:
     """The wind vector (m/s, world) of ``speed`` m/s blowing from compass ``from_deg``."""
 

@@ -20,9 +20,10 @@ entity                          what
 ``world/forces/<i>``            ``Sim.debug_lines`` as arrows (panel forces, body axes, flight
                                 path, net aerodynamic force; a ``Sim`` only, a ``Fleet`` has none)
 ``world/wind/<i>``              the wind at the aircraft, ``WIND_ARROW_M_PER_MS`` m per m/s
-``signals/<i>/<unit>/<name>``   every signal as a scalar time series, grouped by its unit
-                                (``SIGNAL_UNITS``; ``km/h``, ``deg``, ``m``, ..., and
-                                ``fraction`` for the dimensionless ``"1"``)
+``signals/<i>/<unit>``          every signal as a scalar time series, one entity per unit
+                                (``SIGNAL_UNITS``: ``km/h``, ``deg``, ``m``, ..., and
+                                ``fraction`` for the dimensionless ``"1"``), one series per
+                                signal, named by the entity's static ``SeriesLines``
 ==============================  ==================================================================
 
 Two timelines: ``step`` (the simulation's step count, ``Sim.steps``) and ``sim_time`` (its time,
@@ -56,12 +57,14 @@ from typing import Any, Sequence
 import numpy as np
 
 import pfc
+from pfc._pfc import _record_row
 
 __all__ = [
     "Recorder",
     "VIZ_EXTRA_HINT",
     "DEFAULT_AIRCRAFT",
     "TRAIL_POINTS",
+    "TRAIL_STRIDE",
     "FLUSH_RECORDS",
     "WIND_ARROW_M_PER_MS",
     "require_rerun",
@@ -74,14 +77,18 @@ VIZ_EXTRA_HINT = 'pip install "pfc[viz]"'
 #: legibly, and each one costs a copy of its state and signals at every record (a Fleet of 4096
 #: recorded whole would write 4096 meshes and 160 000 series).
 DEFAULT_AIRCRAFT = 8
-#: Points of the trail logged at each record: 300 records at every 4th step of 1/120 s is 10 s
-#: of flight. Each record logs the whole trail (rerun shows the latest value of an entity), so
-#: this bounds its size: a trail of the whole flight would grow the file as the square of its
-#: length. The whole track is written once, by ``close``.
-TRAIL_POINTS = 300
-#: Records buffered before they are sent: about 2 s of flight at every 4th step, so a spawned
-#: viewer stays nearly live, and few enough calls into rerun to cost little per record.
-FLUSH_RECORDS = 64
+#: The trail logged at each record: the aircraft's position then, and before it every
+#: ``TRAIL_STRIDE``-th recorded position, ``TRAIL_POINTS`` of them: at every 4th step of 1/120 s,
+#: 10 s of flight drawn every 0.1 s. Each record logs its whole trail (rerun shows the latest
+#: value of an entity), so these bound its size: a trail of the whole flight would grow the file
+#: as the square of its length, and one of every record would cost 3 times as much to send. The
+#: whole track, every record, is written once, by ``close``.
+TRAIL_POINTS = 100
+TRAIL_STRIDE = 3
+#: Records buffered before they are sent: each send costs about 0.1 ms whatever its length, so
+#: 512 records make it a fraction of a microsecond per record; the flight runs about 20 times
+#: faster than real time, so a spawned viewer still gets new data every second or so.
+FLUSH_RECORDS = 512
 #: Length of the wind arrow per m/s of wind, m (the debug draw's cyan line, ``WIND_SCALE_M_PER_MS``).
 WIND_ARROW_M_PER_MS = 1.0
 #: Half the side of the ground square, m: the scripted mission stays within 3 km of the origin.
@@ -103,10 +110,8 @@ PANEL_RGB = {
     "elevator": (255, 90, 90),
     "rudder": (190, 120, 255),
 }
-#: The debug lines' colours (``pfc_rapier::debug``) the recorder draws elsewhere: the panel
-#: outlines (the mesh is the panels) and the wind (``world/wind/<i>``).
-_OUTLINE_RGBA = (1.0, 0.0, 1.0, 1.0)
-_WIND_RGBA = (0.0, 1.0, 1.0, 1.0)
+#: Values before the signals in a buffered record: position 3, attitude 4, wind 3.
+_POSE = 10
 #: Entity folder of the dimensionless signals (``SIGNAL_UNITS`` says ``"1"``).
 FRACTION_FOLDER = "fraction"
 
@@ -128,15 +133,13 @@ def _argument_error(argument: str, message: str) -> pfc.ArgumentError:
     return e
 
 
-def signal_entity(aircraft: int, name: str, unit: str) -> str:
-    """The entity path of one signal: ``signals/<aircraft>/<unit>/<name>``, the unit escaped as
-    rerun's paths need (``km/h`` is one folder), ``"1"`` as ``fraction``."""
+def signal_entity(aircraft: int, unit: str) -> str:
+    """The entity path of the signals in ``unit`` (``SIGNAL_UNITS``): ``signals/<aircraft>/<unit>``,
+    the unit escaped as rerun's paths need (``km/h`` is one part), ``"1"`` as ``fraction``. Its
+    ``Scalars`` hold one series per signal, named by its static ``SeriesLines``."""
     rr = require_rerun()
     folder = FRACTION_FOLDER if unit == "1" else unit
-    return (
-        f"signals/{aircraft}/{rr.escape_entity_path_part(folder)}/"
-        f"{rr.escape_entity_path_part(name)}"
-    )
+    return f"signals/{aircraft}/{rr.escape_entity_path_part(folder)}"
 
 
 def _unit_of(name: str, units: dict[str, str]) -> str:
@@ -170,37 +173,104 @@ def _quad_mesh(corners: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
 
 
 class _Source:
-    """What a recorder reads from the simulation, one record at a time."""
+    """What a recorder reads from the simulation into its buffers: ``grab(slot)`` at each
+    record, ``stack(n)`` and ``arrows(n, j)`` at each flush (views of the first ``n`` slots).
+
+    A ``Sim`` is read with ``pfc._pfc._record_row``: its pose, wind, signals and force arrows
+    written into the buffers in one call (the same values as ``get_state``, ``get_signals`` and
+    ``debug_lines``, without their dicts and lists). A ``Fleet`` is read from its arrays."""
 
     def __init__(self, sim: Any, rows: list[int]) -> None:
         self.sim = sim
         self.rows = rows
         self.fleet = isinstance(sim, pfc.Fleet)
+        k = len(rows)
         if self.fleet:
             self.names = tuple(sim.signal_columns)
             self._rows = np.asarray(rows)
-            self.definitions = [sim.definition()] * len(rows)
+            self.definitions = [sim.definition()] * k
         else:
             self.names = tuple(sim.get_signals(rows[0]))
             self.definitions = [sim.definition(i) for i in rows]
+        self._buf = np.empty((FLUSH_RECORDS, k, _POSE + len(self.names)), np.float64)
+        panels = max(len(d["surfaces"]) for d in self.definitions) * 2
+        #: Per record and aircraft: a force per panel, 3 body axes, flight path, net force.
+        self._arrows = np.empty((FLUSH_RECORDS, k, panels + 5, 10), np.float32)
+        self._counts = np.zeros((FLUSH_RECORDS, k), np.int64)
 
-    def read(self) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
-        """Positions ``[K, 3]``, attitudes ``[K, 4]``, winds ``[K, 3]`` and signals ``[K, S]``."""
-        sim = self.sim
+    def grab(self, slot: int) -> None:
+        sim, buf = self.sim, self._buf[slot]
         if self.fleet:
             obs = sim.observations[self._rows]
-            wind = sim.aircraft_wind[self._rows]
-            sig = sim.signal_array[self._rows]
-            return obs[:, 0:3], obs[:, 6:10], wind, sig
-        k, s = len(self.rows), len(self.names)
-        pos, att = np.empty((k, 3)), np.empty((k, 4))
-        wind, sig = np.empty((k, 3)), np.empty((k, s))
+            buf[:, 0:3], buf[:, 3:7] = obs[:, 0:3], obs[:, 6:10]
+            buf[:, 7:10] = sim.aircraft_wind[self._rows]
+            buf[:, _POSE:] = sim.signal_array[self._rows]
+            return
         for j, i in enumerate(self.rows):
-            st = sim.get_state(i)
-            pos[j], att[j], wind[j] = st["position"], st["attitude"], st["wind"]
-            values = sim.get_signals(i)
-            sig[j] = [values.get(n, math.nan) for n in self.names]
-        return pos, att, wind, sig
+            self._counts[slot, j] = _record_row(sim, i, buf[j], self._arrows[slot, j])
+
+    def stack(self, n: int) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        """Positions ``[n, K, 3]``, attitudes ``[n, K, 4]``, winds ``[n, K, 3]`` and signals
+        ``[n, K, S]`` of the first ``n`` records."""
+        b = self._buf[:n]
+        return b[..., 0:3], b[..., 3:7], b[..., 7:10], b[..., _POSE:]
+
+    def arrows(self, n: int, j: int) -> tuple[np.ndarray, np.ndarray]:
+        """The force arrows of the ``j``-th aircraft in the first ``n`` records: ``[m, 10]``
+        (start, vector, RGBA) and how many each record has."""
+        counts = self._counts[:n, j]
+        keep = np.arange(self._arrows.shape[2]) < counts[:, None]
+        return self._arrows[:n, j][keep], counts
+
+
+class _ArrowBatch:
+    """An arrow array as rerun's ``ComponentBatchLike``."""
+
+    def __init__(self, array: Any) -> None:
+        self.array = array
+
+    def as_arrow_array(self) -> Any:
+        return self.array
+
+
+class _Track:
+    """One aircraft's recorded positions, float32 ``[n, 3]``, in a buffer that doubles as it
+    fills, and where each episode (since a reset) starts."""
+
+    def __init__(self) -> None:
+        self.points = np.empty((1024, 3), np.float32)
+        self.n = 0
+        self.starts = [0]
+
+    def add(self, points: np.ndarray) -> None:
+        while self.n + len(points) > len(self.points):
+            self.points = np.concatenate([self.points, np.empty_like(self.points)])
+        self.points[self.n : self.n + len(points)] = points
+        self.n += len(points)
+
+    def new_episode(self) -> None:
+        if self.starts[-1] != self.n:
+            self.starts.append(self.n)
+
+    def trails(self, first: int, starts: list[int]) -> list[np.ndarray]:
+        """The trail at each point ``k`` from ``first`` on: the points of its episode
+        (``starts``: where the episode of each began) at multiples of ``TRAIL_STRIDE``, the last
+        ``TRAIL_POINTS`` of them before ``k``, then ``k`` itself."""
+        out = []
+        for k, s in zip(range(first, self.n), starts):
+            # The first multiple of the stride in the window, at or after the episode's start.
+            lo = max(s, k - TRAIL_POINTS * TRAIL_STRIDE)
+            lo += -lo % TRAIL_STRIDE
+            hi = k - (k % TRAIL_STRIDE)
+            if hi == k:
+                hi -= TRAIL_STRIDE  # k itself comes last
+            strided = self.points[lo : hi + 1 : TRAIL_STRIDE] if hi >= lo else self.points[:0]
+            out.append(np.concatenate([strided, self.points[k : k + 1]]))
+        return out
+
+    def episodes(self) -> list[np.ndarray]:
+        bounds = self.starts + [self.n]
+        return [self.points[a:b] for a, b in zip(bounds, bounds[1:]) if b - a > 1]
 
 
 class Recorder:
@@ -272,10 +342,11 @@ class Recorder:
         self.stream = recording
         self._own_stream = own
         units = dict(sim.signal_units)
-        self._signal_paths = [
-            [signal_entity(i, n, _unit_of(n, units)) for n in self._source.names]
-            for i in self.aircraft
-        ]
+        groups: dict[str, list[int]] = {}
+        for k, n in enumerate(self._source.names):
+            groups.setdefault(_unit_of(n, units), []).append(k)
+        #: The signals by unit: (unit, their columns in the source's names).
+        self._groups = [(u, np.asarray(ks)) for u, ks in groups.items()]
         #: Records made so far.
         self.records = 0
         self._last_step = -1
@@ -283,7 +354,10 @@ class Recorder:
         self._step_offset = 0
         self._time_offset = 0.0
         self._closed = False
-        self._track: list[list[np.ndarray]] = [[] for _ in self.aircraft]
+        self._tracks = [_Track() for _ in self.aircraft]
+        self._episode_start = 0
+        self._strips_type: Any = None
+        self._strips_descriptor: Any = None
         self._reset_buffers()
         self._log_scene()
         if start:
@@ -338,20 +412,20 @@ class Recorder:
                 ),
                 static=True,
             )
+            for unit, cols in self._groups:
+                rec.log(
+                    signal_entity(i, unit),
+                    rr.SeriesLines(names=[self._source.names[k] for k in cols]),
+                    static=True,
+                )
 
     # -- recording ---------------------------------------------------------------------------
 
     def _reset_buffers(self) -> None:
         self._steps: list[int] = []
         self._times: list[float] = []
-        self._pos: list[np.ndarray] = []
-        self._att: list[np.ndarray] = []
-        self._wind: list[np.ndarray] = []
-        self._sig: list[np.ndarray] = []
-        self._trail: list[list[np.ndarray]] = [[] for _ in self.aircraft]
-        self._arrows: list[list[tuple[np.ndarray, np.ndarray, np.ndarray]]] = [
-            [] for _ in self.aircraft
-        ]
+        #: The episode start (in each track) of every buffered record.
+        self._starts: list[int] = []
 
     def record(self, *, force: bool = False) -> bool:
         """Record the simulation as it is now if its step count is a multiple of ``every`` (or
@@ -359,33 +433,20 @@ class Recorder:
         if self._closed:
             raise _argument_error("recorder", "is closed")
         steps = int(self.sim.steps)
-        if steps < self._last_step or (steps == 0 and self._last_step > 0):
+        if steps < self._last_step:
             # The simulation went back (reset): carry the timelines on from the last episode.
             self._step_offset += self._last_step
             self._time_offset += self._last_time
             self._last_step = -1
-            for t in self._track:
-                t.append(np.full(3, np.nan))
+            self._episode_start = self.records
         if steps == self._last_step or not (force or steps % self.every == 0):
             return False
         self._last_step = steps
         self._last_time = float(self.sim.time)
-        pos, att, wind, sig = self._source.read()
+        self._source.grab(len(self._steps))
         self._steps.append(steps + self._step_offset)
         self._times.append(self._last_time + self._time_offset)
-        self._pos.append(np.asarray(pos, np.float32))
-        self._att.append(np.asarray(att, np.float32))
-        self._wind.append(np.asarray(wind, np.float32))
-        self._sig.append(np.asarray(sig, np.float64))
-        for j, i in enumerate(self.aircraft):
-            self._track[j].append(np.asarray(pos[j], np.float32))
-            if self.forces:
-                seg, col = self.sim.debug_lines(i)
-                keep = ~(
-                    np.all(col == _OUTLINE_RGBA, axis=1) | np.all(col == _WIND_RGBA, axis=1)
-                )
-                seg, col = seg[keep], col[keep]
-                self._arrows[j].append((seg[:, 0], seg[:, 1] - seg[:, 0], col))
+        self._starts.append(self._episode_start)
         self.records += 1
         if len(self._steps) >= FLUSH_RECORDS:
             self.flush()
@@ -395,21 +456,6 @@ class Recorder:
         """``sim.step(*args, **kwargs)``, then :meth:`record`."""
         self.sim.step(*args, **kwargs)
         return self.record()
-
-    def _trails(self, j: int, n: int) -> list[np.ndarray]:
-        """The trail of aircraft ``j`` at each of the last ``n`` records."""
-        track = self._track[j]
-        end = len(track) - n
-        out = []
-        for k in range(n):
-            pts = np.array(track[max(0, end + k + 1 - TRAIL_POINTS) : end + k + 1])
-            finite = np.isfinite(pts).all(axis=1)
-            if not finite.all():
-                # Only what was flown since the last reset.
-                last_gap = int(np.nonzero(~finite)[0][-1])
-                pts = pts[last_gap + 1 :]
-            out.append(pts)
-        return out
 
     def flush(self) -> None:
         """Send the buffered records to rerun."""
@@ -421,8 +467,9 @@ class Recorder:
             rr.TimeColumn("step", sequence=np.asarray(self._steps, np.int64)),
             rr.TimeColumn("sim_time", duration=np.asarray(self._times, np.float64)),
         ]
-        pos, att = np.stack(self._pos), np.stack(self._att)
-        wind, sig = np.stack(self._wind), np.stack(self._sig)
+        pos, att, wind, sig = self._source.stack(n)
+        pos, att = pos.astype(np.float32), att.astype(np.float32)
+        wind = wind.astype(np.float32)
         for j, i in enumerate(self.aircraft):
             rec.send_columns(
                 f"world/aircraft/{i}",
@@ -436,28 +483,56 @@ class Recorder:
                     origins=pos[:, j], vectors=wind[:, j] * WIND_ARROW_M_PER_MS
                 ),
             )
-            trails = self._trails(j, n)
+            track = self._tracks[j]
+            first = track.n
+            track.add(pos[:, j])
             rec.send_columns(
                 f"world/trail/{i}",
                 indexes=indexes,
-                columns=rr.LineStrips3D.columns(strips=trails).partition([1] * n),
+                columns=[self._strips_column(track.trails(first, self._starts))],
             )
             if self.forces:
-                arrows = self._arrows[j]
+                self._send_forces(j, i, indexes)
+            for unit, cols in self._groups:
                 rec.send_columns(
-                    f"world/forces/{i}",
+                    signal_entity(i, unit),
                     indexes=indexes,
-                    columns=rr.Arrows3D.columns(
-                        origins=np.concatenate([a[0] for a in arrows]),
-                        vectors=np.concatenate([a[1] for a in arrows]),
-                        colors=np.concatenate([a[2] for a in arrows]),
-                    ).partition([len(a[0]) for a in arrows]),
-                )
-            for s, path in enumerate(self._signal_paths[j]):
-                rec.send_columns(
-                    path, indexes=indexes, columns=rr.Scalars.columns(scalars=sig[:, j, s])
+                    columns=rr.Scalars.columns(scalars=sig[:, j, cols].reshape(-1)).partition(
+                        [len(cols)] * n
+                    ),
                 )
         self._reset_buffers()
+
+    def _strips_column(self, strips: list[np.ndarray]) -> Any:
+        """A ``LineStrips3D:strips`` column of one strip per row, built as one arrow array: rerun's
+        own conversion converts strip by strip, about 15 µs each."""
+        import pyarrow as pa
+
+        rr = self._rr
+        if self._strips_type is None:
+            probe = rr.LineStrips3D.columns(strips=[np.zeros((2, 3), np.float32)])
+            column = list(probe)[0]
+            self._strips_descriptor = column.component_descriptor()
+            self._strips_type = column.component_batch.as_arrow_array().type
+        t = self._strips_type
+        lengths = np.fromiter((len(x) for x in strips), np.int32, len(strips))
+        offsets = np.concatenate([[0], np.cumsum(lengths)]).astype(np.int32)
+        flat = np.concatenate(strips).astype(np.float32).reshape(-1)
+        points = pa.FixedSizeListArray.from_arrays(pa.array(flat), type=t.value_type)
+        strip_list = pa.ListArray.from_arrays(pa.array(offsets), points, type=t)
+        return rr.ComponentColumn(self._strips_descriptor, _ArrowBatch(strip_list))
+
+    def _send_forces(self, j: int, i: int, indexes: list[Any]) -> None:
+        """The force arrows of aircraft ``i`` (``j``-th recorded), all buffered records at once."""
+        rr = self._rr
+        arrows, counts = self._source.arrows(len(self._steps), j)
+        self.stream.send_columns(
+            f"world/forces/{i}",
+            indexes=indexes,
+            columns=rr.Arrows3D.columns(
+                origins=arrows[:, 0:3], vectors=arrows[:, 3:6], colors=arrows[:, 6:10]
+            ).partition(counts),
+        )
 
     def close(self) -> None:
         """Send what is buffered, write each aircraft's whole track, and flush the stream."""
@@ -466,14 +541,9 @@ class Recorder:
         self.flush()
         rr, rec = self._rr, self.stream
         for j, i in enumerate(self.aircraft):
-            track = np.array(self._track[j])
-            # A reset starts a new strip.
-            gaps = np.nonzero(~np.isfinite(track).all(axis=1))[0]
-            strips = [s for s in np.split(track, gaps) if len(s)]
-            strips = [s[np.isfinite(s).all(axis=1)] for s in strips]
             rec.log(
                 f"world/track/{i}",
-                rr.LineStrips3D([s for s in strips if len(s) > 1], colors=[TRAIL_RGB]),
+                rr.LineStrips3D(self._tracks[j].episodes(), colors=[TRAIL_RGB]),
                 static=True,
             )
         rec.flush()

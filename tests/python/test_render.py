@@ -141,6 +141,13 @@ def test_the_targets_are_drawn() -> None:
     assert abs((xs.max() - xs.min()) - side) < 6.0
 
 
+@pytest.mark.filterwarnings("ignore:.*alternative render modes")
+def test_check_env_passes_with_the_render_check() -> None:
+    from gymnasium.utils.env_checker import check_env
+
+    check_env(FixedWingEnv(render_mode="rgb_array"))
+
+
 def test_record_video_gets_one_frame_per_action() -> None:
     # RecordVideo calls render() after reset and after every step and writes the frames at
     # metadata["render_fps"]; RenderCollection collects the same frames (without moviepy).

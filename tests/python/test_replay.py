@@ -15,7 +15,7 @@ import pytest
 from conftest import run_pfc
 
 import pfc
-from pfc.replay import DEFAULT_AIRCRAFT, TRAIL_POINTS, Recorder, signal_entity
+from pfc.replay import DEFAULT_AIRCRAFT, TRAIL_POINTS, TRAIL_STRIDE, Recorder, signal_entity
 
 rr = pytest.importorskip("rerun")
 from rerun.chunk import RrdReader  # noqa: E402
@@ -46,6 +46,11 @@ def column(chunks: list[Any], name: str, index: str = "step") -> tuple[np.ndarra
         values += b.column(col).to_pylist()
     order = np.argsort(times, kind="stable")
     return np.asarray(times)[order], [values[k] for k in order]
+
+
+def series_names(data: dict[str, list[Any]], path: str) -> list[str]:
+    """The series names of a signals entity (its static ``SeriesLines``)."""
+    return list(static_value(data[path], "names"))
 
 
 def static_value(chunks: list[Any], name: str) -> Any:
@@ -95,15 +100,16 @@ def test_the_recording_has_the_scene_the_aircraft_and_its_signals(flight: dict[s
     }
     assert expected <= set(data)
     # Every signal, under its unit: km/h is one escaped path part, "1" is "fraction".
-    assert "/signals/0/km\\/h/airspeed" in data
-    assert "/signals/0/deg/bank" in data
-    assert "/signals/0/fraction/throttle" in data
+    assert "airspeed" in series_names(data, "/signals/0/km\\/h")
+    assert "bank" in series_names(data, "/signals/0/deg")
+    assert "throttle" in series_names(data, "/signals/0/fraction")
     units = sim.signal_units
     for name in sim.signals:
-        assert "/" + signal_entity(0, name, units.get(name, "1")) in data, name
-    for path in ("/world/aircraft/0", "/world/trail/0", "/signals/0/deg/bank"):
-        for c in data[path]:
-            assert {"step", "sim_time"} <= set(c.timeline_names)
+        unit = units.get(name) or units[name.rsplit("_", 1)[0] + "_n"]
+        assert name in series_names(data, "/" + signal_entity(0, unit)), name
+    for path in ("/world/aircraft/0", "/world/trail/0", "/signals/0/deg"):
+        temporal = [c for c in data[path] if not c.is_static]
+        assert temporal and all({"step", "sim_time"} <= set(c.timeline_names) for c in temporal)
 
 
 def test_poses_equal_the_sim_state_at_every_recorded_step(flight: dict[str, Any]) -> None:
@@ -130,16 +136,22 @@ def test_poses_equal_the_sim_state_at_every_recorded_step(flight: dict[str, Any]
 
 
 def test_signal_values_equal_sim_signals(flight: dict[str, Any]) -> None:
-    seen, data = flight["seen"], flight["data"]
-    for path, name in (
-        ("/signals/0/km\\/h/airspeed", "airspeed"),
-        ("/signals/0/deg/bank", "bank"),
-        ("/signals/0/m/altitude", "altitude"),
-    ):
+    seen, data, sim = flight["seen"], flight["data"], flight["sim"]
+    units = sim.signal_units
+    checked = 0
+    for unit in set(units.values()):
+        path = "/" + signal_entity(0, unit)
+        if path not in data:
+            continue  # a template unit of no signal of this aircraft
+        names = series_names(data, path)
         steps, values = column(data[path], "scalars")
         assert steps.tolist() == sorted(seen)
         for step, v in zip(steps, values):
-            assert v == [seen[int(step)][1][name]], (name, step)
+            signals = seen[int(step)][1]
+            # float32 signals widened to float64 both ways: equal, not close.
+            assert v == [signals[n] for n in names], (path, step)
+        checked += len(names)
+    assert checked == len(sim.signals)
 
 
 def test_the_mesh_is_the_panels_and_the_wind_and_trail_follow(flight: dict[str, Any]) -> None:
@@ -150,11 +162,14 @@ def test_the_mesh_is_the_panels_and_the_wind_and_trail_follow(flight: dict[str, 
     # Two triangles per panel.
     tris = static_value(data["/world/aircraft/0/panels"], "triangle_indices")
     assert len(tris) == 2 * len(corners)
-    # The trail at the last record: the last TRAIL_POINTS positions (301 records > 300).
+    # The trail at the last record (record 300, step 1200): every TRAIL_STRIDE-th record of the
+    # TRAIL_POINTS * TRAIL_STRIDE before it (records 0, 3, ..., 297: steps 0, 12, ..., 1188),
+    # then the aircraft's position.
     steps, strips = column(data["/world/trail/0"], "strips")
     last = np.array(strips[-1][0])
-    assert last.shape == (TRAIL_POINTS, 3)
-    np.testing.assert_array_equal(last[-1], np.float32(seen[int(steps[-1])][0]["position"]))
+    assert last.shape == (TRAIL_POINTS + 1, 3)
+    for point, step in zip(last, [*range(0, 1189, 4 * TRAIL_STRIDE), 1200]):
+        np.testing.assert_array_equal(point, np.float32(seen[step][0]["position"]))
     # Calm air: the wind arrows are zero.
     _, vectors = column(data["/world/wind/0"], "vectors")
     assert np.all(np.array(vectors) == 0.0)
@@ -225,8 +240,9 @@ def test_a_fleet_records_the_first_aircraft_by_default(tmp_path: Path) -> None:
     steps, translation = column(data["/world/aircraft/7"], "translation")
     assert steps.tolist() == [0, 2, 4, 6]
     np.testing.assert_array_equal(np.float32(translation[-1]), [fleet.observations[7, 0:3]])
-    _, bank = column(data["/signals/7/deg/bank"], "scalars")
-    assert bank[-1] == [float(fleet.signals["bank"][7])]
+    names = series_names(data, "/signals/7/deg")
+    _, deg = column(data["/signals/7/deg"], "scalars")
+    assert deg[-1][names.index("bank")] == float(fleet.signals["bank"][7])
     with Recorder(fleet, tmp_path / "two.rrd", aircraft=[3, 11]) as two:
         pass
     assert two.aircraft == [3, 11]

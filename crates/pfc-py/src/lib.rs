@@ -18,6 +18,7 @@
 //! | `signals.rs` | signal names and units; `SIGNAL_UNITS` |
 //! | `aero.rs` | `surface_coefficients` (the core's `aero::coefficients`) |
 //! | `geometry.rs` | `panel_corners`: each panel's outline in the body frame, for viewers |
+//! | `record.rs` | `_record_row`: a `Sim`'s pose, signals and force arrows into arrays, for `pfc.replay` |
 //! | `arrays.rs` | vectors, quaternions `(x, y, z, w)` and `[N, k]` arrays in and out |
 //! | `flight.rs` | what `Sim` and `Fleet` share: spawning, trim, teleports, gust seeds |
 //! | `sim.rs` | `Sim` |
@@ -48,6 +49,7 @@ mod fleet_trim;
 mod flight;
 mod geometry;
 mod pilot;
+mod record;
 mod signals;
 mod sim;
 mod snapshot;
@@ -67,6 +69,7 @@ fn _pfc(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(definition::presets, m)?)?;
     m.add_function(wrap_pyfunction!(aero::surface_coefficients, m)?)?;
     m.add_function(wrap_pyfunction!(geometry::panel_corners, m)?)?;
+    m.add_function(wrap_pyfunction!(record::_record_row, m)?)?;
     m.add_function(wrap_pyfunction!(wind::wind_from, m)?)?;
     m.add_function(wrap_pyfunction!(flight::attitude_quat, m)?)?;
     m.add(

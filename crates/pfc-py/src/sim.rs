@@ -688,3 +688,10 @@ impl Sim {
         ))
     }
 }
+
+impl Sim {
+    /// The world, read-only (for `record.rs`).
+    pub(crate) fn world_ref(&self) -> std::sync::MutexGuard<'_, World> {
+        self.world.get()
+    }
+}
