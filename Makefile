@@ -90,10 +90,11 @@ test-rl:
 	$(RL_VENV)/bin/python examples/python/train_sb3.py --steps 20000
 	$(RL_VENV)/bin/python examples/python/train_rllib.py --iterations 1
 
-## pictures: regenerate the figures in docs/ from the installed wheel.
-pictures: install-cli
+## pictures: regenerate the figures in docs/ from the installed wheel (docs/chase.png needs the gym extra, in dev).
+pictures: install-dev
 	cd docs && ../$(VENV)/bin/pfc fly --plot flight.png --csv /dev/null > /dev/null
 	cd docs && ../$(VENV)/bin/pfc polar --plot polar.png > /dev/null
+	$(VPY) scripts/chase_png.py docs/chase.png > /dev/null
 
 ## validate: fly the trainer beside JSBSim's c172p (the `jsbsim` wheel of the dev extra) and the
 ## Cessna 172P handbook, and write docs/validation.md and its plots (docs/validation/*.png). About

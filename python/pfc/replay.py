@@ -506,7 +506,7 @@ class Recorder:
     def _strips_column(self, strips: list[np.ndarray]) -> Any:
         """A ``LineStrips3D:strips`` column of one strip per row, built as one arrow array: rerun's
         own conversion converts strip by strip, about 15 µs each."""
-        import pyarrow as pa
+        import pyarrow as pa  # type: ignore[import-untyped,unused-ignore]
 
         rr = self._rr
         if self._strips_type is None:

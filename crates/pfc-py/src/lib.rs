@@ -69,7 +69,8 @@ fn _pfc(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(definition::presets, m)?)?;
     m.add_function(wrap_pyfunction!(aero::surface_coefficients, m)?)?;
     m.add_function(wrap_pyfunction!(geometry::panel_corners, m)?)?;
-    m.add_function(wrap_pyfunction!(record::_record_row, m)?)?;
+    // Private to `pfc.replay`: set as an attribute, so it stays out of the module's `__all__`.
+    m.setattr("_record_row", wrap_pyfunction!(record::_record_row, m)?)?;
     m.add_function(wrap_pyfunction!(wind::wind_from, m)?)?;
     m.add_function(wrap_pyfunction!(flight::attitude_quat, m)?)?;
     m.add(
