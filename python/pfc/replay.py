@@ -79,12 +79,13 @@ VIZ_EXTRA_HINT = 'pip install "pfc[viz]"'
 DEFAULT_AIRCRAFT = 8
 #: The trail logged at each record: the aircraft's position then, and before it every
 #: ``TRAIL_STRIDE``-th recorded position, ``TRAIL_POINTS`` of them: at every 4th step of 1/120 s,
-#: 10 s of flight drawn every 0.1 s. Each record logs its whole trail (rerun shows the latest
-#: value of an entity), so these bound its size: a trail of the whole flight would grow the file
-#: as the square of its length, and one of every record would cost 3 times as much to send. The
-#: whole track, every record, is written once, by ``close``.
-TRAIL_POINTS = 100
-TRAIL_STRIDE = 3
+#: 10 s of flight drawn every 0.2 s (10 m apart at 50 m/s). Each record logs its whole trail
+#: (rerun shows the latest value of an entity), so these bound its size: a trail of the whole
+#: flight would grow the file as the square of its length, and one of every record over 10 s
+#: would be the largest part of the recording. The whole track, every record, is written once,
+#: by ``close``.
+TRAIL_POINTS = 50
+TRAIL_STRIDE = 6
 #: Records buffered before they are sent: each send costs about 0.1 ms whatever its length, so
 #: 512 records make it a fraction of a microsecond per record; the flight runs about 20 times
 #: faster than real time, so a spawned viewer still gets new data every second or so.
@@ -430,9 +431,11 @@ class Recorder:
     def record(self, *, force: bool = False) -> bool:
         """Record the simulation as it is now if its step count is a multiple of ``every`` (or
         ``force``) and this step is not recorded yet; True if it recorded."""
+        steps = self.sim.steps
+        if not force and steps % self.every and steps > self._last_step:
+            return False  # the common case, first: most steps are not recorded
         if self._closed:
             raise _argument_error("recorder", "is closed")
-        steps = int(self.sim.steps)
         if steps < self._last_step:
             # The simulation went back (reset): carry the timelines on from the last episode.
             self._step_offset += self._last_step

@@ -163,12 +163,13 @@ def test_the_mesh_is_the_panels_and_the_wind_and_trail_follow(flight: dict[str, 
     tris = static_value(data["/world/aircraft/0/panels"], "triangle_indices")
     assert len(tris) == 2 * len(corners)
     # The trail at the last record (record 300, step 1200): every TRAIL_STRIDE-th record of the
-    # TRAIL_POINTS * TRAIL_STRIDE before it (records 0, 3, ..., 297: steps 0, 12, ..., 1188),
-    # then the aircraft's position.
+    # TRAIL_POINTS * TRAIL_STRIDE = 300 before it (records 0, 6, ..., 294: steps 0, 24, ...,
+    # 1176), then the aircraft's position.
+    assert TRAIL_POINTS * TRAIL_STRIDE == 300
     steps, strips = column(data["/world/trail/0"], "strips")
     last = np.array(strips[-1][0])
     assert last.shape == (TRAIL_POINTS + 1, 3)
-    for point, step in zip(last, [*range(0, 1189, 4 * TRAIL_STRIDE), 1200]):
+    for point, step in zip(last, [*range(0, 1177, 4 * TRAIL_STRIDE), 1200], strict=True):
         np.testing.assert_array_equal(point, np.float32(seen[step][0]["position"]))
     # Calm air: the wind arrows are zero.
     _, vectors = column(data["/world/wind/0"], "vectors")
