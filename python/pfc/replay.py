@@ -19,7 +19,9 @@ entity                          what
 ``world/track/<i>``             the whole trajectory, written by :meth:`Recorder.close` (static)
 ``world/forces/<i>``            ``Sim.debug_lines`` as arrows (panel forces, body axes, flight
                                 path, net aerodynamic force; a ``Sim`` only, a ``Fleet`` has none)
-``world/wind/<i>``              the wind at the aircraft, ``WIND_ARROW_M_PER_MS`` m per m/s
+``world/wind/<i>``              the wind at the aircraft (``state["wind"]``),
+                                ``WIND_ARROW_M_PER_MS`` m per m/s (a ``Sim`` only: a ``Fleet``
+                                does not report the wind at each aircraft)
 ``signals/<i>/<unit>``          every signal as a scalar time series, one entity per unit
                                 (``SIGNAL_UNITS``: ``km/h``, ``deg``, ``m``, ..., and
                                 ``fraction`` for the dimensionless ``"1"``), one series per
@@ -204,7 +206,7 @@ class _Source:
         if self.fleet:
             obs = sim.observations[self._rows]
             buf[:, 0:3], buf[:, 3:7] = obs[:, 0:3], obs[:, 6:10]
-            buf[:, 7:10] = sim.aircraft_wind[self._rows]
+            buf[:, 7:10] = np.nan  # not reported by a Fleet; not sent
             buf[:, _POSE:] = sim.signal_array[self._rows]
             return
         for j, i in enumerate(self.rows):
@@ -479,13 +481,14 @@ class Recorder:
                 indexes=indexes,
                 columns=rr.Transform3D.columns(translation=pos[:, j], quaternion=att[:, j]),
             )
-            rec.send_columns(
-                f"world/wind/{i}",
-                indexes=indexes,
-                columns=rr.Arrows3D.columns(
-                    origins=pos[:, j], vectors=wind[:, j] * WIND_ARROW_M_PER_MS
-                ),
-            )
+            if not self._source.fleet:
+                rec.send_columns(
+                    f"world/wind/{i}",
+                    indexes=indexes,
+                    columns=rr.Arrows3D.columns(
+                        origins=pos[:, j], vectors=wind[:, j] * WIND_ARROW_M_PER_MS
+                    ),
+                )
             track = self._tracks[j]
             first = track.n
             track.add(pos[:, j])

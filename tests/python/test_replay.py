@@ -237,7 +237,8 @@ def test_a_fleet_records_the_first_aircraft_by_default(tmp_path: Path) -> None:
     assert rec.aircraft == list(range(DEFAULT_AIRCRAFT))
     data = read_rrd(path)
     assert {f"/world/aircraft/{i}" for i in range(DEFAULT_AIRCRAFT)} <= set(data)
-    assert "/world/aircraft/8" not in data and "/world/forces/0" not in data
+    assert "/world/aircraft/8" not in data
+    assert "/world/forces/0" not in data and "/world/wind/0" not in data  # a Sim's only
     steps, translation = column(data["/world/aircraft/7"], "translation")
     assert steps.tolist() == [0, 2, 4, 6]
     np.testing.assert_array_equal(np.float32(translation[-1]), [fleet.observations[7, 0:3]])
