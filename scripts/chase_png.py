@@ -2,7 +2,8 @@
 """docs/chase.png: one chase-view frame of ``pfc/Landing-v0`` (``render_mode="rgb_array"``).
 
 The trainer on its approach, banked 15 deg toward the runway's centreline 800 m before the
-threshold; the aim-point markings 300 m beyond it. Run by ``make pictures`` from the installed wheel::
+threshold; the aim-point markings 300 m beyond it. Run by ``make pictures`` from the installed
+wheel::
 
     python scripts/chase_png.py docs/chase.png
 """

@@ -216,7 +216,9 @@ def _rrd(text: str) -> str:
     """A ``--rerun`` file: writable (``_output``) and named ``.rrd``, as rerun's viewer opens."""
     _output(text)
     if Path(text).suffix.lower() != ".rrd":
-        raise argparse.ArgumentTypeError(f"cannot record to {text!r}: the file name must end in .rrd")
+        raise argparse.ArgumentTypeError(
+            f"cannot record to {text!r}: the file name must end in .rrd"
+        )
     return text
 
 

@@ -127,7 +127,9 @@ def _fill(img: np.ndarray, poly: np.ndarray, colour: Sequence[int]) -> None:
     img[y0 : y1 + 1, x0 : x1 + 1][inside] = colour
 
 
-def _line(img: np.ndarray, a: np.ndarray, b: np.ndarray, width: float, colour: Sequence[int]) -> None:
+def _line(
+    img: np.ndarray, a: np.ndarray, b: np.ndarray, width: float, colour: Sequence[int]
+) -> None:
     """A line ``width`` pixels wide from ``a`` to ``b`` (pixel x, y), as a filled quad."""
     d = b - a
     length = float(np.hypot(*d))
@@ -150,7 +152,9 @@ class ChaseView:
     ) -> None:
         h, w = (int(v) for v in size)
         if h < 8 or w < 8:
-            e = pfc.ArgumentError(f"size: expected (height, width) of at least 8 pixels, got {size}")
+            e = pfc.ArgumentError(
+                f"size: expected (height, width) of at least 8 pixels, got {size}"
+            )
             e.argument = "size"
             raise e
         if not 1.0 <= float(fov_deg) <= 170.0:
@@ -175,12 +179,16 @@ class ChaseView:
         # Camera-frame rays (x right, y up, z back): one per pixel centre.
         self._rays = np.stack([uu, -vv, -np.ones_like(uu)], axis=-1).reshape(-1, 3)
 
-    def project(self, points: np.ndarray, eye: np.ndarray, rot: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    def project(
+        self, points: np.ndarray, eye: np.ndarray, rot: np.ndarray
+    ) -> tuple[np.ndarray, np.ndarray]:
         """Pixel (x, y) ``[n, 2]`` and depth ``[n]`` (m, in front > 0) of world ``points``."""
         c = (np.asarray(points, np.float64) - eye) @ rot  # rows: rot.T @ (p - eye)
         depth = -c[:, 2]
         safe = np.where(np.abs(depth) < 1e-9, 1e-9, depth)
-        px = np.stack([self.cx + self.focal * c[:, 0] / safe, self.cy - self.focal * c[:, 1] / safe], 1)
+        px = np.stack(
+            [self.cx + self.focal * c[:, 0] / safe, self.cy - self.focal * c[:, 1] / safe], 1
+        )
         return px, depth
 
     def draw(
@@ -246,7 +254,9 @@ class ChaseView:
         out[down] = ground + (HAZE - ground) * haze
         return np.clip(out, 0, 255).astype(np.uint8).reshape(self.height, self.width, 3)
 
-    def _heading_marker(self, img: np.ndarray, eye: np.ndarray, rot: np.ndarray, heading: float) -> None:
+    def _heading_marker(
+        self, img: np.ndarray, eye: np.ndarray, rot: np.ndarray, heading: float
+    ) -> None:
         h = math.radians(heading)
         # A point far along the heading at the camera's height: on the horizon.
         far = eye + 1.0e6 * np.array([math.sin(h), 0.0, -math.cos(h)])
@@ -259,7 +269,13 @@ class ChaseView:
         _line(img, np.array([x, y]), np.array([x, y + 2.0 * s]), 2.0, TARGET)
 
     def _gates(
-        self, img: np.ndarray, eye: np.ndarray, rot: np.ndarray, gates: np.ndarray, nxt: int, radius: float
+        self,
+        img: np.ndarray,
+        eye: np.ndarray,
+        rot: np.ndarray,
+        gates: np.ndarray,
+        nxt: int,
+        radius: float,
     ) -> None:
         todo = list(range(max(0, int(nxt)), len(gates)))
         if not todo:

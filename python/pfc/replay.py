@@ -92,7 +92,8 @@ TRAIL_STRIDE = 6
 #: 512 records make it a fraction of a microsecond per record; the flight runs about 20 times
 #: faster than real time, so a spawned viewer still gets new data every second or so.
 FLUSH_RECORDS = 512
-#: Length of the wind arrow per m/s of wind, m (the debug draw's cyan line, ``WIND_SCALE_M_PER_MS``).
+#: Length of the wind arrow per m/s of wind, m (the debug draw's cyan line,
+#: ``WIND_SCALE_M_PER_MS``).
 WIND_ARROW_M_PER_MS = 1.0
 #: Half the side of the ground square, m: the scripted mission stays within 3 km of the origin.
 GROUND_HALF_M = 5000.0
@@ -286,8 +287,8 @@ class Recorder:
     ``forces``: log ``Sim.debug_lines`` (a ``Sim`` only). ``start``: make the state at the
     recorder's creation the first record.
 
-    Call :meth:`record` after each step (or :meth:`step`, which steps and records). :meth:`close` (or the ``with`` block's end)
-    sends what is buffered and writes the whole track.
+    Call :meth:`record` after each step (or :meth:`step`, which steps and records).
+    :meth:`close` (or the ``with`` block's end) sends what is buffered and writes the whole track.
     """
 
     def __init__(

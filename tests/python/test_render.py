@@ -190,3 +190,23 @@ def test_render_mode_rerun_records_every_action(tmp_path: Path) -> None:
         if c.entity_path == "/world/aircraft/0" and not c.is_static:
             steps += c.to_record_batch().column("step").to_pylist()
     assert sorted(steps) == [0, 12, 24, 36]
+
+
+def test_the_vector_env_records_its_render_envs_to_rerun(tmp_path: Path) -> None:
+    pytest.importorskip("rerun")
+    from rerun.chunk import RrdReader
+
+    path = tmp_path / "vec.rrd"
+    env = FixedWingVectorEnv(3, render_mode="rerun", rerun_path=str(path), render_envs=(1, 2))
+    env.reset(seed=0)
+    for _ in range(2):
+        env.step(np.zeros((3, 4), np.float32))
+    env.close()
+    steps: dict[str, list[Any]] = {}
+    for c in RrdReader(path).stream().to_chunks():
+        if c.entity_path.startswith("/world/aircraft/") and not c.is_static:
+            steps.setdefault(c.entity_path, []).extend(c.to_record_batch().column("step").to_pylist())
+    assert {k: sorted(v) for k, v in steps.items()} == {
+        "/world/aircraft/1": [0, 12, 24],
+        "/world/aircraft/2": [0, 12, 24],
+    }
