@@ -34,6 +34,7 @@ __all__ = [
     "aircraft_definition",
     "presets",
     "surface_coefficients",
+    "panel_corners",
     "wind_from",
     "attitude",
     "OBSERVATION_COLUMNS",
@@ -120,6 +121,24 @@ def surface_coefficients(
 
     ``model`` is None (the surface's own), "spec" or "khan_nahon".
     """
+
+def panel_corners(aircraft: _AircraftLike) -> npt.NDArray[np.float64]:
+    """Each panel's outline in the body frame, m: float64 ``[P, 4, 3]``, one row per panel in the
+    order of ``Sim.surfaces``, corners in outline order (centre +- half chord +- half span).
+
+    World corners are ``position + R(attitude) @ corner`` (``Sim.state``), the outline the magenta
+    lines of ``Sim.debug_lines`` draw at the last step's pose.
+    """
+
+def _record_row(
+    sim: Sim,
+    aircraft: int,
+    row: npt.NDArray[np.float64],
+    arrows: npt.NDArray[np.float32],
+) -> int:
+    """``pfc.replay``'s reader: one aircraft's position, attitude, wind and signals into ``row``
+    (float64, ``10 + len(sim.signals)``), its debug-draw arrows but the outlines and the wind into
+    ``arrows`` (float32 ``[M, 10]``: start, vector, RGBA); returns how many arrows it wrote."""
 
 def wind_from(speed: float, from_deg: float) -> tuple[float, float, float]:
     """The wind vector (m/s, world) of ``speed`` m/s blowing from compass ``from_deg``."""
