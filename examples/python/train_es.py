@@ -16,6 +16,8 @@ Run it from the repository root::
 
     python examples/python/train_es.py              # the full run; saves docs/learning.png
     python examples/python/train_es.py --quick      # the short version tests/python runs
+    python examples/python/train_es.py --ray        # the fleets on a Ray cluster (RAY_ADDRESS,
+                                                    # else a local Ray; docs/scaling.md)
 
 The full run must reach 80 % success on the held-out seeds within 5 minutes on 2 cores;
 docs/rl.md has the figures of the last run. Needs the ``gym`` and ``cli`` extras (gymnasium,
@@ -25,9 +27,12 @@ matplotlib, tqdm).
 from __future__ import annotations
 
 import argparse
+import functools
 import time
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
@@ -143,6 +148,7 @@ def train(
     seed: int = 0,
     threads: int | None = None,
     progress: bool = True,
+    backend: Callable[..., Any] | None = None,
 ) -> tuple[np.ndarray, History]:
     """Train a linear policy; returns its parameters and the learning curve."""
     from tqdm import tqdm
@@ -150,7 +156,7 @@ def train(
     members = 2 * pairs
     n = (members + 1) * episodes
     env = FixedWingVectorEnv(
-        n, threads=threads, max_episode_steps=steps, start_trimmed=START_TRIMMED
+        n, threads=threads, max_episode_steps=steps, start_trimmed=START_TRIMMED, backend=backend
     )
     # Sub-env j flies member j // episodes (the last block: the current policy).
     member = np.arange(n) // episodes
@@ -174,17 +180,28 @@ def train(
         hist.population_return.append(float(per_member[:members].mean()))
         hist.seconds.append(time.perf_counter() - t0)
         bar.set_postfix(ret=f"{per_member[-1]:.1f}", pop=f"{per_member[:members].mean():.1f}")
+    env.close()
     return theta, hist
 
 
 def evaluate(
-    theta: np.ndarray, *, episodes: int = 256, steps: int = 600, threads: int | None = None
+    theta: np.ndarray,
+    *,
+    episodes: int = 256,
+    steps: int = 600,
+    threads: int | None = None,
+    backend: Callable[..., Any] | None = None,
 ) -> tuple[float, float]:
     """The mean return and the success rate of ``theta`` on the held-out seeds."""
     env = FixedWingVectorEnv(
-        episodes, threads=threads, max_episode_steps=steps, start_trimmed=START_TRIMMED
+        episodes,
+        threads=threads,
+        max_episode_steps=steps,
+        start_trimmed=START_TRIMMED,
+        backend=backend,
     )
     ret, success = rollout(env, np.tile(theta, (episodes, 1)), HELD_OUT_SEED, steps)
+    env.close()
     return float(ret.mean()), float(success.mean())
 
 
@@ -226,23 +243,39 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--quick", action="store_true", help="the short version (tests/python)")
     p.add_argument("--plot", type=Path, default=Path("docs/learning.png"))
     p.add_argument("--seed", type=int, default=0)
-    p.add_argument("--threads", type=int, default=None)
+    p.add_argument("--threads", type=int, default=None, help="threads of each Fleet")
+    p.add_argument("--ray", action="store_true", help="fly the fleets on Ray (pfc.ray.RayFleet)")
+    p.add_argument("--workers", type=int, default=2, help="Ray actors per fleet (with --ray)")
+    p.add_argument("--generations", type=int, default=None, help="instead of the run's own")
+    p.add_argument("--eval-episodes", type=int, default=256, help="held-out episodes")
+    p.add_argument("--no-plot", action="store_true", help="do not write the learning curve")
     args = p.parse_args(argv)
-    cfg = QUICK if args.quick else FULL
+    cfg = dict(QUICK if args.quick else FULL)
+    if args.generations is not None:
+        cfg["generations"] = args.generations
+    backend = None
+    if args.ray:
+        # The same fleets as local ones, bit for bit, with their aircraft over `workers` actors.
+        from pfc.ray import RayFleet
+
+        backend = functools.partial(RayFleet, workers=args.workers)
+        print(f"on Ray: {args.workers} workers per fleet")
     t0 = time.perf_counter()
-    theta, hist = train(**cfg, seed=args.seed, threads=args.threads)  # type: ignore[arg-type]
+    theta, hist = train(**cfg, seed=args.seed, threads=args.threads, backend=backend)  # type: ignore[arg-type]
     trained = time.perf_counter() - t0
-    initial, _ = evaluate(np.zeros(N_PARAMS), threads=args.threads)
-    final, success = evaluate(theta, threads=args.threads)
+    check = dict(episodes=args.eval_episodes, threads=args.threads, backend=backend)
+    initial, _ = evaluate(np.zeros(N_PARAMS), **check)  # type: ignore[arg-type]
+    final, success = evaluate(theta, **check)  # type: ignore[arg-type]
     total = time.perf_counter() - t0
     print(
         f"training {trained:.0f} s, with the held-out checks {total:.0f} s; held-out return "
         f"{initial:.1f} -> {final:.1f}; success {success:.1%} (target {TARGET_SUCCESS:.0%})"
     )
-    if not args.quick:
+    if not (args.quick or args.no_plot):
         plot(hist, args.plot, initial=initial, final=final, success=success)
         print(f"wrote {args.plot}")
-    return 0 if args.quick or success >= TARGET_SUCCESS else 1
+    full = not args.quick and args.generations is None
+    return 1 if full and success < TARGET_SUCCESS else 0
 
 
 if __name__ == "__main__":

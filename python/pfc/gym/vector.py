@@ -34,6 +34,7 @@ step has ``time`` (the episode's time, s), ``success`` and the task's own keys.
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from typing import Any
 
 import numpy as np
@@ -80,6 +81,10 @@ class FixedWingVectorEnv(VectorEnv[np.ndarray, np.ndarray, np.ndarray]):
     The arguments are those of ``FixedWingEnv`` (``max_crosswind`` and ``start_trimmed``
     included), plus ``max_episode_steps`` (truncation; the task's default when None),
     ``autoreset_mode`` and ``threads`` (the Fleet's).
+
+    ``backend`` makes the fleet: ``backend(aircraft, num_envs, threads=threads, wind=wind)``,
+    ``pfc.Fleet`` when None. ``functools.partial(pfc.ray.RayFleet, workers=4)`` flies the
+    sub-envs on a Ray cluster, bit for bit as the local Fleet does (docs/scaling.md).
     """
 
     metadata = {"render_modes": [], "autoreset_mode": AutoresetMode.NEXT_STEP}
@@ -100,6 +105,7 @@ class FixedWingVectorEnv(VectorEnv[np.ndarray, np.ndarray, np.ndarray]):
         max_episode_steps: int | None = None,
         autoreset_mode: AutoresetMode | str = AutoresetMode.NEXT_STEP,
         threads: int | None = None,
+        backend: Callable[..., Any] | None = None,
     ) -> None:
         n = _positive_int("num_envs", num_envs)
         cls = task_class(task)
@@ -115,7 +121,8 @@ class FixedWingVectorEnv(VectorEnv[np.ndarray, np.ndarray, np.ndarray]):
         self.altitude = altitude
         self.wind = wind
         self.start_trimmed = bool(start_trimmed)
-        self.fleet = pfc.Fleet(aircraft, n, threads=threads, wind=wind)
+        make = pfc.Fleet if backend is None else backend
+        self.fleet = make(aircraft, n, threads=threads, wind=wind)
         self.task = cls(
             n, altitude=altitude, min_altitude=min_altitude, max_crosswind=max_crosswind
         )
@@ -342,4 +349,7 @@ class FixedWingVectorEnv(VectorEnv[np.ndarray, np.ndarray, np.ndarray]):
         return out
 
     def close_extras(self, **kwargs: Any) -> None:
-        """Nothing to release: the Fleet frees its worlds when the env is dropped."""
+        """A local Fleet frees its worlds when dropped; a backend with ``close`` (RayFleet) is closed."""
+        close = getattr(self.fleet, "close", None)
+        if close is not None:
+            close()

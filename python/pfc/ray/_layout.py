@@ -1,0 +1,127 @@
+"""Where each aircraft of a ``RayFleet`` lives: contiguous shards of global indices.
+
+A shard is the range ``first .. stop`` of global aircraft indices that one Ray actor's
+``pfc.Fleet`` holds; its local aircraft ``i`` is global aircraft ``first + i``. Every shard but
+the last starts and ends on a multiple of :data:`WORLD` (64), the most aircraft a Fleet puts in
+one rapier world: a Fleet groups its aircraft into worlds by global index, so shards cut on world
+boundaries hold the same worlds a local Fleet would, and fly the same numbers bit for bit (on
+the ground too, where rapier's contact solver sees the other bodies of a world).
+
+The worlds are dealt out as evenly as they go: ``n = 2048`` over 2 workers is 1024 + 1024,
+``n = 1000`` over 4 is 256 + 256 + 256 + 232 (16 worlds, the last of 40 aircraft).
+
+Everything here is numpy on index arrays, without a loop over aircraft: mapping global indices
+to shards is one ``searchsorted``.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from ..errors import AircraftIndexError, ArgumentError
+
+#: Aircraft per rapier world in a ``pfc.Fleet`` (``MAX_AIRCRAFT_PER_WORLD`` in
+#: crates/pfc-py/src/fleet.rs). Shards start on multiples of it so that each holds whole worlds.
+WORLD = 64
+
+
+def argument_error(argument: str, message: str) -> ArgumentError:
+    """``pfc.ArgumentError`` with ``.argument`` set, its message starting with the name."""
+    e = ArgumentError(f"{argument}: {message}")
+    e.argument = argument
+    return e
+
+
+def positive_int(argument: str, value: Any) -> int:
+    if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or value < 1:
+        raise argument_error(argument, f"must be an integer >= 1, got {value!r}")
+    return int(value)
+
+
+@dataclass(frozen=True)
+class Layout:
+    """The shards of a fleet of ``n`` aircraft: shard ``k`` is ``bounds[k] .. bounds[k + 1]``."""
+
+    n: int
+    bounds: tuple[int, ...]
+
+    @classmethod
+    def of(cls, n: int, workers: int) -> Layout:
+        """``n`` aircraft over ``workers`` shards of whole worlds (``ArgumentError`` if they do not fit)."""
+        n = positive_int("n", n)
+        workers = positive_int("workers", workers)
+        worlds = -(-n // WORLD)
+        if workers > worlds:
+            raise argument_error(
+                "workers",
+                f"must be at most {worlds} for n={n}: each worker holds whole rapier worlds of "
+                f"{WORLD} aircraft (ceil(n / {WORLD}) = {worlds}), so that the shards fly "
+                f"bit-identically to a local Fleet; got {workers}",
+            )
+        per = np.full(workers, worlds // workers, dtype=np.int64)
+        per[: worlds % workers] += 1
+        bounds = np.minimum(np.concatenate([[0], np.cumsum(per) * WORLD]), n)
+        return cls(n, tuple(int(b) for b in bounds))
+
+    @property
+    def workers(self) -> int:
+        return len(self.bounds) - 1
+
+    def first(self, k: int) -> int:
+        return self.bounds[k]
+
+    def size(self, k: int) -> int:
+        return self.bounds[k + 1] - self.bounds[k]
+
+    def rows(self, k: int) -> slice:
+        """Shard ``k``'s rows of an ``[n, ...]`` array."""
+        return slice(self.bounds[k], self.bounds[k + 1])
+
+    def split(self, indices: np.ndarray) -> dict[int, tuple[np.ndarray, np.ndarray]]:
+        """Global ``indices`` (checked, int64) -> ``{shard: (positions in indices, local indices)}``.
+
+        Only shards that hold at least one of them appear; the order of ``indices`` is kept within
+        each shard, and ``positions`` says where each local index came from.
+        """
+        shard = np.searchsorted(np.asarray(self.bounds[1:]), indices, side="right")
+        out: dict[int, tuple[np.ndarray, np.ndarray]] = {}
+        for k in np.unique(shard).tolist():  # one pass per shard, not per aircraft
+            pos = np.flatnonzero(shard == k)
+            out[k] = (pos, indices[pos] - self.bounds[k])
+        return out
+
+    def indices(self, value: Any) -> np.ndarray:
+        """An ``indices=`` argument as global int64 indices, checked as ``pfc.Fleet`` checks them.
+
+        Integers in ``0 .. n - 1`` or a boolean mask of length ``n`` (numpy's meaning). A bad one
+        raises ``ArgumentError`` / ``AircraftIndexError`` with ``argument == "indices"``.
+        """
+        try:
+            arr = np.asarray(value).reshape(-1)
+        except (TypeError, ValueError) as err:
+            raise argument_error(
+                "indices", "expected a sequence of integers or a boolean mask"
+            ) from err
+        if arr.dtype.kind == "b":
+            if len(arr) != self.n:
+                raise argument_error(
+                    "indices",
+                    f"a boolean mask must have one entry per aircraft ({self.n}), got {len(arr)}",
+                )
+            return np.flatnonzero(arr).astype(np.int64)
+        if arr.size == 0:
+            return np.zeros(0, dtype=np.int64)
+        if arr.dtype.kind not in "iu":
+            raise argument_error("indices", "expected a sequence of integers or a boolean mask")
+        bad = np.flatnonzero((arr < 0) | (arr >= self.n))
+        if len(bad):
+            i = int(arr[bad[0]])
+            e = AircraftIndexError(
+                f"indices: no aircraft with index {i}; this fleet has {self.n} (0 to {self.n - 1})"
+            )
+            e.argument = "indices"
+            raise e
+        return arr.astype(np.int64)
