@@ -96,7 +96,10 @@ def fly(local: pfc.Fleet, remote: RayFleet, calls: int, *, kill_at: int | None =
     base = np.asarray(local.controls).copy()
     for call in range(calls):
         if kill_at is not None and call == kill_at:
-            ray.kill(remote.actors[1], no_restart=True)
+            victim = remote.actors[1]
+            ray.kill(victim, no_restart=True)
+            with pytest.raises(ray.exceptions.RayActorError):  # dead before the next call
+                ray.get(victim.node_id.remote())
         if call == 8:
             both(local, remote, "reset", indices=rng.choice(n, size=n // 5, replace=False))
         if call == 15:
@@ -121,21 +124,26 @@ def fly(local: pfc.Fleet, remote: RayFleet, calls: int, *, kill_at: int | None =
         assert_same(local, remote, f"call {call}")
 
 
-N = 300  # 5 worlds of 64, the last of 44: shards of 128 + 64 + 64 + 44 over 4 workers
+#: 5 worlds of 60 (the even split of 300 into ceil(300 / 64) worlds): 120 + 60 + 60 + 60 over 4
+#: workers, 180 + 120 over 2. The local Fleet on 1 thread has the same 5 worlds (4 per thread at
+#: least, 5 needed), so the aircraft on the ground roll with the same world-mates too.
+N = 300
 
 
 def test_shards_are_whole_worlds() -> None:
     from pfc.ray import Layout
 
-    assert Layout.of(N, 4).bounds == (0, 128, 192, 256, 300)
+    assert Layout.of(N, 4).bounds == (0, 120, 180, 240, 300)
+    assert Layout.of(N, 2).bounds == (0, 180, 300)
     assert Layout.of(2048, 2).bounds == (0, 1024, 2048)
-    assert Layout.of(1000, 4).bounds == (0, 256, 512, 768, 1000)
+    # 16 worlds: 8 of 63 then 8 of 62, 4 to each worker.
+    assert Layout.of(1000, 4).bounds == (0, 252, 504, 752, 1000)
     lay = Layout.of(N, 4)
     split = lay.split(np.array([299, 0, 130, 127, 5]))
     assert {k: (p.tolist(), loc.tolist()) for k, (p, loc) in split.items()} == {
-        0: ([1, 3, 4], [0, 127, 5]),
-        1: ([2], [2]),
-        3: ([0], [43]),
+        0: ([1, 4], [0, 5]),
+        1: ([2, 3], [10, 7]),
+        3: ([0], [59]),
     }
 
 
@@ -144,7 +152,7 @@ def test_bit_identical_to_the_local_fleet(cluster: Cluster, workers: int) -> Non
     local = pfc.Fleet("trainer", N, seed=7, threads=1)
     # Two actors on each 1-CPU node when there are 4: each asks for half a CPU.
     with RayFleet("trainer", N, workers=workers, seed=7, num_cpus=2 / workers) as remote:
-        assert remote.shards[0] == (0, 128 if workers == 4 else 192)
+        assert remote.shards[0] == (0, 120 if workers == 4 else 180)
         assert len(set(remote.nodes())) == 2  # SPREAD: both nodes hold shards
         assert_same(local, remote, "new")
         assert np.array_equal(local.spawn_positions, remote.spawn_positions)
@@ -187,7 +195,8 @@ def test_a_refused_call_leaves_the_fleet_as_it_was(cluster: Cluster) -> None:
         speeds[200] = -5.0  # shard 1 refuses it; shard 0 took its part and is rolled back
         with pytest.raises(pfc.ArgumentError) as err:
             remote.trim(airspeed=speeds, altitude=800.0)
-        assert err.value.argument.startswith("airspeed")
+        # The shard's entry 72 is the caller's 200, in the message and in .argument.
+        assert err.value.argument == "airspeed[200]" and "airspeed[200]" in str(err.value)
         assert remote.recoveries == 1
         assert_same(local, remote, "after the refused trim")
         both(local, remote, "step", n=12)

@@ -1,5 +1,8 @@
 """``FixedWingVectorEnv``: N sub-envs of one task on one ``pfc.Fleet``, as a gymnasium VectorEnv.
 
+(Or on a ``pfc.ray.RayFleet``, the same fleet spread over a Ray cluster: the ``backend``
+argument, docs/scaling.md.)
+
 One ``Fleet.step`` flies every aircraft for ``frame_skip`` steps, in Rust and on every core. The
 task then computes the observations, rewards and terminations of all N at once with numpy
 (:mod:`pfc.gym.tasks`). Python loops over sub-envs in one place only: drawing the start of the

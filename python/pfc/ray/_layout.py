@@ -1,14 +1,18 @@
 """Where each aircraft of a ``RayFleet`` lives: contiguous shards of global indices.
 
 A shard is the range ``first .. stop`` of global aircraft indices that one Ray actor's
-``pfc.Fleet`` holds; its local aircraft ``i`` is global aircraft ``first + i``. Every shard but
-the last starts and ends on a multiple of :data:`WORLD` (64), the most aircraft a Fleet puts in
-one rapier world: a Fleet groups its aircraft into worlds by global index, so shards cut on world
-boundaries hold the same worlds a local Fleet would, and fly the same numbers bit for bit (on
-the ground too, where rapier's contact solver sees the other bodies of a world).
+``pfc.Fleet`` holds; its local aircraft ``i`` is global aircraft ``first + i``
+(``Fleet(first_index=first, fleet_size=n)``). Such a shard groups its aircraft into rapier worlds
+as the whole fleet's *shard layout* does: ``n`` split evenly, in index order, into
+``W = ceil(n / 64)`` worlds (the first ``n mod W`` of them one aircraft larger; 64 is
+:data:`WORLD`, the most a Fleet puts in one world). The shards here are cut on those world
+boundaries, so each holds whole worlds and flies bit for bit what a local ``Fleet(n)`` with the
+same layout flies, on the ground too, where rapier's contact solver sees every body of a world.
+(A local ``Fleet(n, threads=T)`` has that layout when ``4 T <= ceil(n / 64)``: n = 2048 up to
+8 threads; crates/pfc-py/src/fleet_shard.rs.)
 
-The worlds are dealt out as evenly as they go: ``n = 2048`` over 2 workers is 1024 + 1024,
-``n = 1000`` over 4 is 256 + 256 + 256 + 232 (16 worlds, the last of 40 aircraft).
+The worlds are dealt out to the workers as evenly as they go: ``n = 2048`` over 2 workers is
+1024 + 1024 (32 worlds of 64), ``n = 300`` over 4 is 120 + 60 + 60 + 60 (5 worlds of 60).
 
 Everything here is numpy on index arrays, without a loop over aircraft: mapping global indices
 to shards is one ``searchsorted``.
@@ -23,8 +27,9 @@ import numpy as np
 
 from ..errors import AircraftIndexError, ArgumentError
 
-#: Aircraft per rapier world in a ``pfc.Fleet`` (``MAX_AIRCRAFT_PER_WORLD`` in
-#: crates/pfc-py/src/fleet.rs). Shards start on multiples of it so that each holds whole worlds.
+#: Most aircraft in one rapier world of a ``pfc.Fleet`` (``MAX_AIRCRAFT_PER_WORLD`` in
+#: crates/pfc-py/src/fleet_shard.rs): a fleet of n has ``ceil(n / WORLD)`` worlds in its shard
+#: layout, and a worker holds at least one.
 WORLD = 64
 
 
@@ -61,9 +66,12 @@ class Layout:
                 f"{WORLD} aircraft (ceil(n / {WORLD}) = {worlds}), so that the shards fly "
                 f"bit-identically to a local Fleet; got {workers}",
             )
-        per = np.full(workers, worlds // workers, dtype=np.int64)
+        sizes = np.full(worlds, n // worlds, dtype=np.int64)  # the shard layout's worlds
+        sizes[: n % worlds] += 1
+        per = np.full(workers, worlds // workers, dtype=np.int64)  # worlds of each worker
         per[: worlds % workers] += 1
-        bounds = np.minimum(np.concatenate([[0], np.cumsum(per) * WORLD]), n)
+        edges = np.concatenate([[0], np.cumsum(sizes)])
+        bounds = edges[np.concatenate([[0], np.cumsum(per)])]
         return cls(n, tuple(int(b) for b in bounds))
 
     @property

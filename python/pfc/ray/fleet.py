@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import logging
 import os
+import re
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -79,10 +80,31 @@ def connect(address: str | None = None) -> None:
         ray.init(address=address, logging_level=logging.WARNING)
 
 
-def _remote_error(err: RayTaskError) -> BaseException:
-    """The pfc exception an actor raised (with its attributes), or Ray's own error."""
+#: An argument entry a Fleet names in an error: ``airspeed[2]``, ``position[0]``.
+_ENTRY = re.compile(r"\b(?P<name>[a-z_]+)\[(?P<j>\d+)\]")
+
+
+def _remote_error(err: RayTaskError, positions: np.ndarray | None = None) -> BaseException:
+    """The pfc exception an actor raised (with its attributes), or Ray's own error.
+
+    ``positions`` maps the shard's entries back to the caller's: the shard's ``airspeed[2]`` is
+    the caller's ``airspeed[positions[2]]``, in the message and in ``.argument``.
+    """
     cause = getattr(err, "cause", None)
-    return cause if isinstance(cause, BaseException) else err
+    if not isinstance(cause, BaseException):
+        return err
+    if positions is not None:
+
+        def glob(m: re.Match[str]) -> str:
+            j = int(m.group("j"))
+            return f"{m.group('name')}[{positions[j]}]" if j < len(positions) else m.group(0)
+
+        if cause.args and isinstance(cause.args[0], str):
+            cause.args = (_ENTRY.sub(glob, cause.args[0]), *cause.args[1:])
+        arg = getattr(cause, "argument", None)
+        if isinstance(arg, str):
+            cause.argument = _ENTRY.sub(glob, arg)  # type: ignore[attr-defined]
+    return cause
 
 
 class RayFleet:
@@ -224,7 +246,7 @@ class RayFleet:
             self.recoveries += 1
             lay = self._layout
             log.warning(
-                "pfc.ray: shard %d (aircraft %d..%d) %s; new actor on node %s, restored the "
+                "shard %d (aircraft %d..%d) %s; new actor on node %s, restored the "
                 "checkpoint of step %d and replayed %d calls",
                 k, lay.first(k), lay.bounds[k + 1] - 1, why, node[:12], ck.steps, replayed,
             )  # fmt: skip
@@ -232,12 +254,21 @@ class RayFleet:
         assert last_err is not None
         raise last_err
 
-    def _run(self, method: str, calls: dict[int, tuple[Any, ...]], *, logged: bool) -> dict[int, Any]:
+    def _run(
+        self,
+        method: str,
+        calls: dict[int, tuple[Any, ...]],
+        *,
+        logged: bool,
+        positions: dict[int, np.ndarray] | None = None,
+    ) -> dict[int, Any]:
         """Call ``method`` on the shards in ``calls`` at once, recover lost actors, gather.
 
         Returns each shard's result. When some shard refuses the call (a pfc error), the shards
         that took it are rebuilt to the state before it and the first refusal is raised, so a
         refused call leaves the RayFleet as it was, as a refused ``Fleet`` call does.
+        ``positions`` (per shard: where its rows came from in the caller's arrays) turns an
+        entry an error names back into the caller's (``airspeed[200]``, not the shard's 72).
         """
         if self._closed:
             raise pfc.PfcError("RayFleet: closed; make a new one")
@@ -256,7 +287,7 @@ class RayFleet:
                 try:
                     results[k] = ray.get(ref)
                 except RayTaskError as err:
-                    refused[k] = _remote_error(err)
+                    refused[k] = _remote_error(err, None if positions is None else positions[k])
                 except RayActorError as err:
                     tries[k] += 1
                     if tries[k] > MAX_RECOVERIES_PER_CALL:
@@ -413,7 +444,8 @@ class RayFleet:
         for k, (pos, local) in split.items():
             calls[k] = ({**{name: a[pos] for name, a in given.items()}, "indices": local},)
         if calls:
-            self._fill(self._run("set_state", calls, logged=True))
+            where = {k: pos for k, (pos, _) in split.items()}
+            self._fill(self._run("set_state", calls, logged=True, positions=where))
 
     def set_wind(self, wind: Any, *, indices: Any = None) -> None:
         """Each aircraft's own steady wind: 3 floats for all selected, or [K, 3] (m/s)."""
@@ -426,7 +458,8 @@ class RayFleet:
         for k, (pos, local) in split.items():
             calls[k] = (arr[pos] if per_row else arr, local)
         if calls:
-            self._fill(self._run("set_wind", calls, logged=True))
+            where = {k: pos for k, (pos, _) in split.items()}
+            self._fill(self._run("set_wind", calls, logged=True, positions=where))
 
     def trim(
         self,
@@ -459,7 +492,8 @@ class RayFleet:
         for k, (pos, local) in split.items():
             kw = {name: (per[name][pos] if name in per else v) for name, v in values.items()}
             calls[k] = ({**kw, "flaps": flaps, "indices": local},)
-        res = self._run("trim", calls, logged=True)
+        where = {k: pos for k, (pos, _) in split.items()}
+        res = self._run("trim", calls, logged=True, positions=where)
         self._fill({k: r[1] for k, r in res.items()})
         if not per:
             return res[min(res)][0]
