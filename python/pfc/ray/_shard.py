@@ -99,7 +99,7 @@ class Shard:
         self.fleet.restore(pfc.Snapshot.from_bytes(data))
         return self._arrays()
 
-    def contacts(self) -> dict[str, np.ndarray]:
+    def contacts(self) -> dict[str, Any]:
         return dict(self.fleet.contacts)
 
     def aircraft_wind(self) -> np.ndarray:

@@ -405,6 +405,7 @@ class RayFleet:
 
     def reset(self, indices: Any = None, *, seed: int | None = None) -> None:
         """Aircraft back on their grid spots at rest (all, or ``indices``), as ``Fleet.reset``."""
+        calls: dict[int, tuple[Any, ...]]
         if indices is None:
             calls = {k: (None, seed) for k in range(self._layout.workers)}
         else:
@@ -539,7 +540,7 @@ class RayFleet:
         return [res[k] for k in range(self._layout.workers)]
 
     @property
-    def contacts(self) -> dict[str, np.ndarray]:
+    def contacts(self) -> dict[str, Any]:
         """``Fleet.contacts`` of every aircraft, gathered from the shards (new arrays)."""
         parts = self._gather("contacts")
         return {key: np.concatenate([p[key] for p in parts]) for key in parts[0]}
