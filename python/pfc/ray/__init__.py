@@ -23,10 +23,11 @@ log of the calls made since (each step's controls, each reset, trim, ...). A che
 once the actor has answered a later call. When an actor dies (``RayActorError``: its process or
 its node lost), the driver starts a new actor, which Ray places on a live node, restores the
 checkpoint into it, replays the logged calls, makes the failed call again and logs one line on
-the ``pfc.ray`` logger. The caller sees the observations of an uninterrupted run. A checkpoint
-lives in the object store of the node whose actor wrote it: losing that node as well loses it,
-and the shard is rebuilt from its start (the fresh Fleet) and the whole log, which the driver
-keeps until every shard has a checkpoint.
+the ``pfc.ray`` logger. The caller sees the observations of an uninterrupted run. Before a
+shard's first checkpoint, its start is a fresh Fleet and the log since. A checkpoint lives in
+the object store of the node whose actor wrote it, so a lost *node* loses the checkpoints it
+held: a shard whose checkpoint is gone cannot be rebuilt, and the call raises ``PfcError``
+saying so.
 
 **Refusals.** Bad arguments raise pfc's exceptions naming the argument, as the Fleet's do;
 those the driver can check (indices, shapes) before any actor is called. When some shards

@@ -10,7 +10,7 @@ from typing import Any
 
 import numpy as np
 import ray
-from ray.exceptions import RayActorError, RayTaskError
+from ray.exceptions import ObjectLostError, RayActorError, RayTaskError
 
 import pfc
 
@@ -242,6 +242,12 @@ class RayFleet:
             except RayActorError as err:
                 last_err = err
                 continue
+            except ObjectLostError as err:
+                raise pfc.PfcError(
+                    f"RayFleet: shard {k} lost its actor, and its checkpoint of step {ck.steps} "
+                    f"is lost too (the node that held it is gone: {type(err).__name__}); the "
+                    "shard cannot be rebuilt"
+                ) from err
             self._actors[k] = actor
             self.recoveries += 1
             lay = self._layout
