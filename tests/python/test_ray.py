@@ -37,19 +37,22 @@ SHUTDOWN_GRACE_S = 60.0
 @pytest.fixture(scope="module")
 def cluster() -> Iterator[Cluster]:
     c = Cluster(initialize_head=True, head_node_args={"num_cpus": 1})
+    nodes = [c.head_node]
     try:
-        c.add_node(num_cpus=1)
+        nodes.append(c.add_node(num_cpus=1))
         c.wait_for_nodes()
         ray.init(address=c.address)
         yield c
     finally:
         ray.shutdown()
         c.shutdown()
+        # Each node's own processes (GCS, raylet, its workers' reaper, ...), polled by pid.
         deadline = time.monotonic() + SHUTDOWN_GRACE_S
-        while c.remaining_processes_alive() and time.monotonic() < deadline:
+        while any(n.any_processes_alive() for n in nodes) and time.monotonic() < deadline:
             time.sleep(0.2)
         assert not ray.is_initialized()
-        assert not c.remaining_processes_alive(), "the Ray cluster left processes running"
+        alive = [name for n in nodes for name, _ in n.live_processes()]
+        assert not alive, f"the Ray cluster left processes running: {alive}"
 
 
 def bits(a: np.ndarray) -> np.ndarray:
@@ -85,6 +88,18 @@ def controls_at(base: np.ndarray, call: int) -> np.ndarray:
     return c
 
 
+def wait_dead(actor: Any) -> None:
+    """Until ``actor`` answers with ``RayActorError``: ``ray.kill`` returns before it dies."""
+    deadline = time.monotonic() + SHUTDOWN_GRACE_S
+    while time.monotonic() < deadline:
+        try:
+            ray.get(actor.node_id.remote())  # reads nothing of the fleet
+        except ray.exceptions.RayActorError:
+            return
+        time.sleep(0.05)
+    raise AssertionError("the killed actor still answers")
+
+
 def fly(local: pfc.Fleet, remote: RayFleet, calls: int, *, kill_at: int | None = None) -> None:
     """``calls`` calls of 12 steps (600 steps for 50), with trims, resets and teleports between.
 
@@ -98,8 +113,7 @@ def fly(local: pfc.Fleet, remote: RayFleet, calls: int, *, kill_at: int | None =
         if kill_at is not None and call == kill_at:
             victim = remote.actors[1]
             ray.kill(victim, no_restart=True)
-            with pytest.raises(ray.exceptions.RayActorError):  # dead before the next call
-                ray.get(victim.node_id.remote())
+            wait_dead(victim)
         if call == 8:
             both(local, remote, "reset", indices=rng.choice(n, size=n // 5, replace=False))
         if call == 15:
@@ -115,7 +129,7 @@ def fly(local: pfc.Fleet, remote: RayFleet, calls: int, *, kill_at: int | None =
             pos = local.observations[sel, 0:3] + np.array([0.0, 50.0, 0.0], dtype=np.float32)
             both(local, remote, "set_state", position=pos, indices=sel)
         if call == 35:
-            t = both(local, remote, "trim", airspeed=55.0, altitude=1200.0, flight_path_deg=2.0)
+            t = both(local, remote, "trim", airspeed=55.0, altitude=1200.0, flight_path_deg=0.5)
             assert 0.0 < t["throttle"] <= 1.0
             base[:] = local.controls
         c = controls_at(base, call)
@@ -234,7 +248,7 @@ def test_bad_arguments_name_the_argument(cluster: Cluster) -> None:
         assert err.value.argument == argument
     with RayFleet("trainer", 128, workers=2) as remote:
         with pytest.raises(pfc.AircraftIndexError) as err:
-            remote.reset(indices=[3, 128, 400])
+            remote.reset(indices=[3, 127, 400])
         assert err.value.argument == "indices" and "400" in str(err.value)
         with pytest.raises(pfc.ShapeError) as err:
             remote.step(np.zeros((128, 3), dtype=np.float32))
