@@ -15,7 +15,11 @@ In one run, on a local Ray it starts with as many CPUs as the machine has:
 Each is trimmed at 50 m/s, 1000 m, warmed up, then timed over ``--calls`` calls of
 ``step(controls, n=steps)``; the best of ``--repeats`` samples is printed (the least disturbed by
 the other processes of a shared machine). It prints a markdown table and the load average, and
-never fails on a timing. Checkpoints are off in the timed runs (``checkpoint_every`` past the
+never fails on a timing. Beside the wall time it gives the driver's own CPU time per call
+(``time.process_time``): a local Fleet's includes its threads' physics, a RayFleet's is only
+the driver's side of Ray (slicing, submitting, deserialising, concatenating). Callgrind's
+instruction counts, which the other benches give, do not fit here: a RayFleet call runs in six or
+more processes that wait on each other's sockets. Checkpoints are off in the timed runs (``checkpoint_every`` past the
 end); one more row times a checkpoint of every shard.
 """
 
@@ -37,6 +41,11 @@ from pfc.ray import RayFleet
 NO_CHECKPOINT = 10**12
 
 
+#: The driver's own CPU seconds per call in the last ``best_rate`` (process_time: this process
+#: only, so not the actors' work, and much less moved by the machine's load than wall time).
+DRIVER_CPU: list[float] = []
+
+
 def best_rate(fleet: Any, calls: int, steps: int, repeats: int) -> float:
     """Best seconds per call of ``fleet.step(controls, n=steps)`` over ``repeats`` samples."""
     fleet.trim(airspeed=50.0, altitude=1000.0)
@@ -44,15 +53,18 @@ def best_rate(fleet: Any, calls: int, steps: int, repeats: int) -> float:
     for _ in range(3):
         fleet.step(controls, n=steps)
     best = float("inf")
+    cpu = float("inf")
     gc.disable()
     try:
         for _ in range(repeats):
-            t0 = time.perf_counter()
+            t0, c0 = time.perf_counter(), time.process_time()
             for _ in range(calls):
                 fleet.step(controls, n=steps)
             best = min(best, (time.perf_counter() - t0) / calls)
+            cpu = min(cpu, (time.process_time() - c0) / calls)
     finally:
         gc.enable()
+    DRIVER_CPU.append(cpu)
     return best
 
 
@@ -91,9 +103,9 @@ def main() -> None:
     )
     rows.append(("Fleet(128, threads=2), 1 step/call", small_local, rate(small_local, 128, 1)))
     rows.append(("RayFleet(128, workers=2), 1 step/call", small_remote, rate(small_remote, 128, 1)))
-    print("\n| run | ms per call | aircraft-steps/s |\n|---|---|---|")
-    for name, s, r in rows:
-        print(f"| {name} | {s * 1e3:.2f} | {r} |")
+    print("\n| run | ms per call | aircraft-steps/s | driver CPU ms per call |\n|---|---|---|---|")
+    for (name, s, r), cpu in zip(rows, DRIVER_CPU):
+        print(f"| {name} | {s * 1e3:.2f} | {r} | {cpu * 1e3:.2f} |")
     print(
         f"\nRay / local, {n} aircraft: {remote / local:.3f} (cost {100 * (remote / local - 1):+.1f} %; "
         f"goal <= +20 %)"
