@@ -37,7 +37,7 @@ SHUTDOWN_GRACE_S = 60.0
 @pytest.fixture(scope="module")
 def cluster() -> Iterator[Cluster]:
     c = Cluster(initialize_head=True, head_node_args={"num_cpus": 1})
-    nodes = [c.head_node]
+    nodes: list[Any] = [c.head_node]
     try:
         nodes.append(c.add_node(num_cpus=1))
         c.wait_for_nodes()
@@ -175,8 +175,9 @@ def test_bit_identical_to_the_local_fleet(cluster: Cluster, workers: int) -> Non
         assert local.steps == 600
         both(local, remote, "reset", seed=11)
         assert_same(local, remote, "full reset with a new seed")
+        theirs = remote.contacts
         for key, value in local.contacts.items():
-            assert np.array_equal(value, remote.contacts[key], equal_nan=True), key
+            assert np.array_equal(np.asarray(value), theirs[key], equal_nan=True), key
         assert np.array_equal(local.aircraft_wind, remote.aircraft_wind)
 
 
