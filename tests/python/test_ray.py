@@ -300,3 +300,18 @@ def test_train_es_runs_on_the_cluster(cluster: Cluster) -> None:
     )  # fmt: skip
     assert r.returncode == 0, r.stdout + r.stderr
     assert "on Ray: 2 workers" in r.stdout
+
+
+def test_the_figures_of_scaling_md() -> None:
+    """docs/scaling.md's bytes per aircraft: the arrays' widths and a real checkpoint's size."""
+    doc = (REPO / "docs" / "scaling.md").read_text()
+    fleet = pfc.Fleet("trainer", 2048, threads=1)
+    fleet.trim(airspeed=50.0, altitude=1000.0)
+    fleet.step(n=12)
+    out = fleet.controls.shape[1] * 4
+    back = (fleet.observations.shape[1] + fleet.signal_array.shape[1] + fleet.controls.shape[1]) * 4
+    assert (out, back) == (28, 168)
+    assert "| 28 |" in doc and "| 168 |" in doc and "| 196, i.e. 16.3 per aircraft-step" in doc
+    per_aircraft = len(fleet.snapshot().to_bytes()) / 2048
+    assert round(per_aircraft) == 2453
+    assert "2 453 bytes per" in doc
