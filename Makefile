@@ -71,7 +71,9 @@ install-cli: $(VPY)
 install-dev: $(VPY)
 	CARGO_TARGET_DIR=$(PY_TARGET) $(VPY) -m pip install --quiet ".[dev]"
 
-## The Python suite runs against the wheel that `pip install .` built and installed.
+## The Python suite runs against the wheel that `pip install .` built and installed. The `dev` extra
+## brings Ray for tests/python/test_ray.py (a 2-node Ray cluster on this machine, about 75 s under
+## load); installing Ray adds about 13 s and 263 MB to the venv.
 test-python: install-dev
 	$(VPY) -m pytest -q -p no:cacheprovider tests/python
 	$(VPY) -m mypy.stubtest pfc
