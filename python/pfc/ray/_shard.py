@@ -1,9 +1,14 @@
 """The Ray actor of a ``RayFleet``: one ``pfc.Fleet`` holding one shard of the aircraft.
 
-Every call that changes the shard returns its arrays, ``(observations, signal_array, controls,
-steps, time)``, so the driver gathers a whole step with one ``ray.get``. Ray serializes the
-numpy arrays without a copy on this side (pickle protocol 5, out-of-band buffers) and the
-driver copies them into its own preallocated arrays. Controls come back because ``Fleet.step``
+Every call that changes the shard returns its arrays, ``observations, signal_array, controls,
+(steps, time)``, as four separate return values (the driver asks for ``num_returns=4``;
+``trim`` puts its trim first, five), so the driver gathers a whole step with one ``ray.get``.
+Four values rather than one tuple: Ray sends a return value under 100 KB inside the reply
+itself and a larger one through the node's object store, a few more hops. A shard of 1024
+trainers answers 53 + 90 + 29 KB, all three inline, where one tuple of 172 KB would not be;
+on the loaded 2 cores that halved the round trip of 2 actors (7.5–10 ms to 4–5 ms). Ray
+serializes the numpy arrays without a copy on this side (pickle protocol 5, out-of-band buffers)
+and the driver copies them into its own preallocated arrays. Controls come back because ``Fleet.step``
 clamps them in place, and the driver's ``controls`` must read what the Fleet flew.
 
 The class is plain Python; :mod:`pfc.ray.fleet` wraps it with ``ray.remote`` when it makes the
@@ -18,7 +23,11 @@ import numpy as np
 
 import pfc
 
-Arrays = tuple[np.ndarray, np.ndarray, np.ndarray, int, float]
+Arrays = tuple[np.ndarray, np.ndarray, np.ndarray, tuple[int, float]]
+
+#: How many return values each method has (the driver's ``options(num_returns=...)``); the
+#: others have one.
+RETURNS = {"step": 4, "reset": 4, "set_state": 4, "set_wind": 4, "restore": 4, "trim": 5}
 
 
 class Shard:
@@ -47,7 +56,7 @@ class Shard:
 
     def _arrays(self) -> Arrays:
         f = self.fleet
-        return f.observations, f.signal_array, f.controls, f.steps, f.time
+        return f.observations, f.signal_array, f.controls, (f.steps, f.time)
 
     def describe(self) -> dict[str, Any]:
         """What the driver reads once: columns, units, the definition, spawn grid, node."""
@@ -87,8 +96,8 @@ class Shard:
         self.fleet.set_wind(wind, indices=indices)
         return self._arrays()
 
-    def trim(self, kwargs: dict[str, Any]) -> tuple[Any, Arrays]:
-        return self.fleet.trim(**kwargs), self._arrays()
+    def trim(self, kwargs: dict[str, Any]) -> tuple[Any, ...]:
+        return (self.fleet.trim(**kwargs), *self._arrays())
 
     def checkpoint(self) -> tuple[bytes, int]:
         """The shard's snapshot as bytes, and their length (the small value the driver waits on)."""

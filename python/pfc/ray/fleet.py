@@ -15,7 +15,7 @@ from ray.exceptions import ObjectLostError, RayActorError, RayTaskError
 import pfc
 
 from ._layout import Layout, argument_error, positive_int
-from ._shard import Arrays, Shard
+from ._shard import RETURNS, Arrays, Shard
 
 log = logging.getLogger("pfc.ray")
 
@@ -194,6 +194,18 @@ class RayFleet:
 
     # -- actors ------------------------------------------------------------------------------
 
+    @staticmethod
+    def _submit(actor: Any, method: str, args: tuple[Any, ...]) -> list[Any]:
+        """Call ``method`` on ``actor``: the list of its return values' object refs."""
+        count = RETURNS.get(method, 1)
+        if count == 1:
+            return [getattr(actor, method).remote(*args)]
+        return list(getattr(actor, method).options(num_returns=count).remote(*args))
+
+    @staticmethod
+    def _value(refs: list[Any], values: list[Any]) -> Any:
+        return values[0] if len(refs) == 1 else tuple(values)
+
     def _spawn(self, k: int, seed: int) -> Any:
         lay = self._layout
         return self._actor_class.options(
@@ -234,7 +246,7 @@ class RayFleet:
             replayed = 0
             for e in entries:
                 if k in e.calls:
-                    refs.append(getattr(actor, e.method).remote(*e.calls[k]))
+                    refs.extend(self._submit(actor, e.method, e.calls[k]))
                     replayed += 1
             try:
                 node = ray.get(refs[0])
@@ -278,20 +290,24 @@ class RayFleet:
         """
         if self._closed:
             raise pfc.PfcError("RayFleet: closed; make a new one")
-        refs = {k: getattr(self._actors[k], method).remote(*args) for k, args in calls.items()}
+        refs = {k: self._submit(self._actors[k], method, args) for k, args in calls.items()}
         results: dict[int, Any] = {}
         refused: dict[int, BaseException] = {}
         tries = dict.fromkeys(calls, 0)
         while refs:
             try:
-                results.update(zip(refs, ray.get(list(refs.values()))))
+                values = ray.get([r for rs in refs.values() for r in rs])
+                i = 0
+                for k, rs in refs.items():
+                    results[k] = self._value(rs, values[i : i + len(rs)])
+                    i += len(rs)
                 break
             except (RayActorError, RayTaskError):
                 pass
-            retry: dict[int, Any] = {}
-            for k, ref in refs.items():
+            retry: dict[int, list[Any]] = {}
+            for k, rs in refs.items():
                 try:
-                    results[k] = ray.get(ref)
+                    results[k] = self._value(rs, ray.get(rs))
                 except RayTaskError as err:
                     refused[k] = _remote_error(err, None if positions is None else positions[k])
                 except RayActorError as err:
@@ -299,7 +315,7 @@ class RayFleet:
                     if tries[k] > MAX_RECOVERIES_PER_CALL:
                         raise
                     self._rebuild(k, f"lost its actor ({type(err).__name__})")
-                    retry[k] = getattr(self._actors[k], method).remote(*calls[k])
+                    retry[k] = self._submit(self._actors[k], method, calls[k])
             refs = retry
         for k in results:
             self._confirm(k)
@@ -357,8 +373,8 @@ class RayFleet:
             for k, p in results.items():
                 rows = lay.rows(k)
                 self._obs[rows], self._sig[rows], self._controls[rows] = p[0], p[1], p[2]
-        some = next(iter(results.values()))
-        self._steps, self._time = int(some[3]), float(some[4])
+        steps, t = next(iter(results.values()))[3]
+        self._steps, self._time = int(steps), float(t)
 
     def _selection(self, indices: Any) -> tuple[int, dict[int, tuple[np.ndarray, Any]]]:
         """``indices`` -> (K, {shard: (positions among the K, local indices or None for all)}).
@@ -501,7 +517,7 @@ class RayFleet:
             calls[k] = ({**kw, "flaps": flaps, "indices": local},)
         where = {k: pos for k, (pos, _) in split.items()}
         res = self._run("trim", calls, logged=True, positions=where)
-        self._fill({k: r[1] for k, r in res.items()})
+        self._fill({k: r[1:] for k, r in res.items()})
         if not per:
             return res[min(res)][0]
         out: list[Any] = [None] * k_rows
