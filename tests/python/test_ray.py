@@ -121,6 +121,9 @@ def fly(local: pfc.Fleet, remote: RayFleet, calls: int, *, kill_at: int | None =
             speeds = 45.0 + 10.0 * rng.random(len(sel))
             both(local, remote, "trim", airspeed=speeds, altitude=900.0, indices=sel)
             base[sel] = local.controls[sel]
+        if call == 18:  # a partial reset with a new seed: every shard takes the seed
+            both(local, remote, "reset", indices=[5, n - 1], seed=21)
+            assert remote.seed == local.seed == 21
         if call == 22:
             mask = rng.random(n) < 0.25
             both(local, remote, "set_wind", rng.normal(0.0, 4.0, (int(mask.sum()), 3)), indices=mask)
