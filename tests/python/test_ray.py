@@ -13,6 +13,7 @@ import functools
 import logging
 import os
 import pickle
+import re
 import subprocess
 import sys
 import time
@@ -294,15 +295,22 @@ def test_the_vector_env_on_ray_is_the_local_one(cluster: Cluster) -> None:
 
 
 def test_train_es_runs_on_the_cluster(cluster: Cluster) -> None:
-    """``train_es.py --ray`` joins the cluster through RAY_ADDRESS (a separate driver process)."""
-    env = dict(os.environ, RAY_ADDRESS=cluster.address)
-    r = subprocess.run(
-        [sys.executable, "examples/python/train_es.py", "--ray", "--workers", "2",
-         "--generations", "2", "--eval-episodes", "128", "--no-plot"],
-        cwd=REPO, env=env, capture_output=True, text=True, timeout=600, check=False,
-    )  # fmt: skip
-    assert r.returncode == 0, r.stdout + r.stderr
-    assert "on Ray: 2 workers" in r.stdout
+    """``train_es.py --ray`` joins the cluster through RAY_ADDRESS (a separate driver process),
+    and learns what the local run learns: the same held-out returns to the printed digit."""
+    args = ["--generations", "2", "--eval-episodes", "128", "--no-plot"]
+    outs = []
+    for extra in (["--ray", "--workers", "2"], []):
+        r = subprocess.run(
+            [sys.executable, "examples/python/train_es.py", *extra, *args],
+            cwd=REPO, env=dict(os.environ, RAY_ADDRESS=cluster.address),
+            capture_output=True, text=True, timeout=600, check=False,
+        )  # fmt: skip
+        assert r.returncode == 0, r.stdout + r.stderr
+        outs.append(r.stdout)
+    assert "on Ray: 2 workers" in outs[0] and "on Ray" not in outs[1]
+    held_out = [re.search(r"held-out return (\S+) -> (\S+);", o) for o in outs]
+    assert held_out[0] and held_out[1], outs
+    assert held_out[0].groups() == held_out[1].groups()
 
 
 def test_the_figures_of_scaling_md() -> None:
