@@ -1,5 +1,8 @@
 """``FixedWingVectorEnv``: N sub-envs of one task on one ``pfc.Fleet``, as a gymnasium VectorEnv.
 
+(Or on a ``pfc.ray.RayFleet``, the same fleet spread over a Ray cluster: the ``backend``
+argument, docs/scaling.md.)
+
 One ``Fleet.step`` flies every aircraft for ``frame_skip`` steps, in Rust and on every core. The
 task then computes the observations, rewards and terminations of all N at once with numpy
 (:mod:`pfc.gym.tasks`). Python loops over sub-envs in one place only: drawing the start of the
@@ -34,7 +37,8 @@ step has ``time`` (the episode's time, s), ``success`` and the task's own keys.
 
 from __future__ import annotations
 
-from typing import Any, Sequence
+from collections.abc import Callable, Sequence
+from typing import Any
 
 import numpy as np
 from gymnasium import spaces
@@ -83,6 +87,10 @@ class FixedWingVectorEnv(VectorEnv[np.ndarray, np.ndarray, np.ndarray]):
     ``autoreset_mode`` and ``threads`` (the Fleet's). ``render_mode``, ``render_size`` and
     ``rerun_path`` are ``FixedWingEnv``'s, for the sub-envs ``render_envs`` (sub-env 0 by
     default): ``render()`` returns a tuple of their frames (:mod:`pfc.gym.rendering`).
+
+    ``backend`` makes the fleet: ``backend(aircraft, num_envs, threads=threads, wind=wind)``,
+    ``pfc.Fleet`` when None. ``functools.partial(pfc.ray.RayFleet, workers=4)`` flies the
+    sub-envs on a Ray cluster, bit for bit as the local Fleet does (docs/scaling.md).
     """
 
     metadata = {
@@ -111,6 +119,7 @@ class FixedWingVectorEnv(VectorEnv[np.ndarray, np.ndarray, np.ndarray]):
         render_size: tuple[int, int] = FRAME_SIZE,
         rerun_path: str | None = None,
         render_envs: Sequence[int] = (0,),
+        backend: Callable[..., Any] | None = None,
     ) -> None:
         n = _positive_int("num_envs", num_envs)
         cls = task_class(task)
@@ -129,7 +138,8 @@ class FixedWingVectorEnv(VectorEnv[np.ndarray, np.ndarray, np.ndarray]):
         self.altitude = altitude
         self.wind = wind
         self.start_trimmed = bool(start_trimmed)
-        self.fleet = pfc.Fleet(aircraft, n, threads=threads, wind=wind)
+        make = pfc.Fleet if backend is None else backend
+        self.fleet = make(aircraft, n, threads=threads, wind=wind)
         self.task = cls(
             n, altitude=altitude, min_altitude=min_altitude, max_crosswind=max_crosswind
         )
@@ -376,6 +386,9 @@ class FixedWingVectorEnv(VectorEnv[np.ndarray, np.ndarray, np.ndarray]):
         return out
 
     def close_extras(self, **kwargs: Any) -> None:
-        """Close the rerun recorder, if any; the Fleet frees its worlds when the env is
-        dropped."""
+        """Close the rerun recorder, if any, and a backend with ``close`` (RayFleet); a local
+        Fleet frees its worlds when the env is dropped."""
         self._renderer.close()
+        close = getattr(self.fleet, "close", None)
+        if close is not None:
+            close()
