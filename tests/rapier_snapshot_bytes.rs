@@ -171,25 +171,55 @@ fn bytes_of_another_version_are_refused_with_both_versions() {
         }
     );
     let msg = e.to_string();
-    assert_eq!(msg, "snapshot format version 4, expected version 3");
+    assert_eq!(msg, "snapshot format version 5, expected version 4");
 }
 
 /// Version 1 had no toe brakes in the inputs and no wheel states in the flight bodies, version 2
-/// no contact reports and no per-aircraft winds: their bytes are refused by version, not misread.
+/// no contact reports and no per-aircraft winds, version 3 no impulse modes: their bytes are
+/// refused by version, not misread.
 #[test]
 fn a_snapshot_from_before_the_brakes_is_refused_naming_its_version() {
-    assert_eq!(FORMAT_VERSION, 3);
-    for old in [1u32, 2] {
+    assert_eq!(FORMAT_VERSION, 4);
+    for old in [1u32, 2, 3] {
         let mut bytes = some_bytes();
         bytes[8..12].copy_from_slice(&old.to_le_bytes());
         assert_eq!(
             WorldSnapshot::from_bytes(&bytes).unwrap_err(),
             SnapshotError::Version {
-                expected: 3,
+                expected: 4,
                 found: old
             }
         );
     }
+}
+
+/// Each aircraft's impulse mode is saved (format 4): in a world that flies summed, one aircraft
+/// switched to per point comes back per point from bytes, its neighbour summed, and the run
+/// replays bit-identically (were the mode lost, the per-point one would round differently).
+#[test]
+fn each_aircraft_keeps_its_impulse_mode_through_the_bytes() {
+    use pfc::rapier::ImpulseMode;
+    let mut w = World::default();
+    let (a, _) = w
+        .spawn_trimmed(presets::trainer(), Vec3::new(0.0, 500.0, 0.0), 0.0, 50.0)
+        .unwrap();
+    let (b, _) = w
+        .spawn_trimmed(presets::trainer(), Vec3::new(300.0, 500.0, 0.0), 0.0, 50.0)
+        .unwrap();
+    assert_eq!(w.flight(a).unwrap().impulse_mode(), ImpulseMode::Summed);
+    w.flight_mut(b)
+        .unwrap()
+        .set_impulse_mode(ImpulseMode::PerPoint);
+    w.step();
+    let loaded = WorldSnapshot::from_bytes(&w.snapshot().to_bytes()).unwrap();
+    let mut probe = World::default();
+    probe.restore(&loaded);
+    assert_eq!(probe.flight(a).unwrap().impulse_mode(), ImpulseMode::Summed);
+    assert_eq!(
+        probe.flight(b).unwrap().impulse_mode(),
+        ImpulseMode::PerPoint
+    );
+    assert_bytes_replay_like_the_object(&mut w);
 }
 
 /// An aircraft's own wind is part of the saved state: a world restored from bytes has it back

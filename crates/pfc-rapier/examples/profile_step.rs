@@ -11,9 +11,10 @@
 //! (`FarColliders::Disable`, as `pfc.Sim` and `pfc.Fleet` run), `PFC_NO_COLLIDERS=1` (every
 //! aircraft collider disabled), `PFC_BVH_NONE=1` (no incremental BVH optimisation), `PFC_ITERS`,
 //! `PFC_STAB` and `PFC_CCD_SUBSTEPS` (rapier's `num_solver_iterations`,
-//! `num_internal_stabilization_iterations` and `max_ccd_substeps`), `PFC_SUMMED=1`
-//! (`ImpulseMode::Summed` on every aircraft; a bare body then gets one `apply_impulse` and one
-//! `apply_torque_impulse` a step instead of one impulse at a point per panel, engine and drag).
+//! `num_internal_stabilization_iterations` and `max_ccd_substeps`), `PFC_SUMMED=0`
+//! (`WorldConfig::impulse_mode` `PerPoint` instead of the default `Summed`; a bare body then gets
+//! one impulse at a point per panel, engine and drag a step instead of one `apply_impulse` and
+//! one `apply_torque_impulse`).
 use std::sync::Arc;
 
 use pfc_core::math::Vec3;
@@ -80,6 +81,11 @@ fn main() {
             pfc_rapier::FarColliders::Disable
         } else {
             pfc_rapier::FarColliders::Keep
+        },
+        impulse_mode: if env("PFC_SUMMED").is_some_and(|v| v == 0) {
+            ImpulseMode::PerPoint
+        } else {
+            ImpulseMode::Summed
         },
         ..Default::default()
     });
@@ -148,15 +154,7 @@ fn main() {
             }
         }
     }
-    let summed = env("PFC_SUMMED").is_some_and(|v| v != 0);
-    if summed {
-        let ids: Vec<_> = w.aircraft_ids().collect();
-        for id in ids {
-            w.flight_mut(id)
-                .unwrap()
-                .set_impulse_mode(ImpulseMode::Summed);
-        }
-    }
+    let summed = w.config().impulse_mode == ImpulseMode::Summed;
     if env("PFC_BVH_NONE").is_some() {
         w.broad_phase = pfc_rapier::rapier3d::prelude::BroadPhaseBvh::with_optimization_strategy(
             pfc_rapier::rapier3d::geometry::BvhOptimizationStrategy::None,

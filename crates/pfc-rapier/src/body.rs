@@ -32,9 +32,11 @@
 //! impulse `L = Σ (pᵢ − c) × jᵢ` (plus the pure couples), applied once with `apply_impulse` and
 //! `apply_torque_impulse`. That is the same physics; only the rounding differs (the sum is taken
 //! before the division by the mass instead of after), a few ulps of the velocity change.
-//! [`ImpulseMode::PerPoint`] (the default) makes one rapier call per impulse,
-//! [`ImpulseMode::Summed`] one pair per tick; choose with [`FlightBody::set_impulse_mode`] (for an
-//! aircraft of a [`crate::World`], through `World::flight_mut`). Either works on any rapier body.
+//! [`ImpulseMode::PerPoint`] makes one rapier call per impulse, [`ImpulseMode::Summed`] one pair
+//! per tick. A [`FlightBody::new`] starts per point (rapier's own form, for a body of your own);
+//! every aircraft of a [`crate::World`] starts summed, or as [`crate::WorldConfig::impulse_mode`]
+//! says. Choose with [`FlightBody::set_impulse_mode`] (for an aircraft of a world, through
+//! `World::flight_mut`). Either works on any rapier body.
 //!
 //! Impulses change the velocity at once and never pile up between steps, unlike rapier's
 //! persistent `add_force`.
@@ -113,13 +115,17 @@ impl std::error::Error for MassMismatch {}
 /// How [`FlightBody::apply`] hands the tick's impulses at points to rapier (see the
 /// [module](self) docs: the same physics, rounded differently).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub enum ImpulseMode {
     /// One `apply_impulse_at_point` per panel, engine and the fuselage drag, then the pure
-    /// couples with `apply_torque_impulse`.
+    /// couples with `apply_torque_impulse`. The default of a [`FlightBody`] made with
+    /// [`FlightBody::new`] (rapier's own call for a force at a point, on a body of your own).
     #[default]
     PerPoint,
     /// The impulses summed about the body's centre of mass first: one `apply_impulse` (N·s) and
-    /// one `apply_torque_impulse` (N·m·s, the couples included) per tick.
+    /// one `apply_torque_impulse` (N·m·s, the couples included) per tick. The default of every
+    /// aircraft of a [`crate::World`] ([`crate::WorldConfig::impulse_mode`]), and so of
+    /// `pfc.Sim` and `pfc.Fleet`: about 740 instructions fewer per aircraft-step.
     Summed,
 }
 
@@ -144,9 +150,8 @@ pub struct FlightBody {
     /// What touched in the last [`FlightBody::observe_contacts`], the touchdown and the crash
     /// (see [`crate::contact`]).
     pub(crate) contacts: ContactReport,
-    /// How the impulses reach the body. Not saved in snapshots: a restored body starts at
-    /// [`ImpulseMode::default`].
-    #[cfg_attr(feature = "serde", serde(skip))]
+    /// How the impulses reach the body. Saved in snapshots (format 4 on): it decides the
+    /// rounding of every tick, so a restored run needs it to continue bit-identically.
     impulse_mode: ImpulseMode,
 }
 
@@ -388,10 +393,26 @@ mod tests {
     use pfc_core::model::BodyState;
 
     use super::ImpulseMode;
-    use crate::{AircraftPose, World, presets};
+    use crate::{AircraftPose, World, WorldConfig, presets};
 
-    /// The two forms of a tick's impulses, flown side by side for 3 s on the trainer from a
-    /// 50 m/s trim at 1000 m, with a roll and then a pull-up so that every panel and the engine
+    /// A world flies summed unless its [`WorldConfig::impulse_mode`] says otherwise, and a plain
+    /// [`super::FlightBody`] starts per point.
+    #[test]
+    fn a_world_flies_summed_and_a_flight_body_per_point_by_default() {
+        assert_eq!(WorldConfig::default().impulse_mode, ImpulseMode::Summed);
+        let mut w = World::default();
+        let id = w.add_aircraft(
+            presets::trainer(),
+            AircraftPose::at(Vec3::new(0.0, 500.0, 0.0)),
+            Vec3::zeros(),
+        );
+        assert_eq!(w.flight(id).unwrap().impulse_mode(), ImpulseMode::Summed);
+        let body = super::FlightBody::new(w.body_handle(id).unwrap(), presets::trainer());
+        assert_eq!(body.impulse_mode(), ImpulseMode::PerPoint);
+    }
+
+    /// The two forms of a tick's impulses, flown side by side (two worlds, one per
+    /// [`WorldConfig::impulse_mode`]) for 3 s on the trainer from a 50 m/s trim at 1000 m, with a roll and then a pull-up so that every panel and the engine
     /// carry a load. Each tick the forms round differently (the sum before the division by the
     /// mass, instead of after), so the states part by a few ulps a tick, and in a stable flight
     /// that grows no faster than linearly: after `n` ticks of `k` impulses each, at most about
@@ -404,11 +425,13 @@ mod tests {
         const AGREEMENT_ULPS_PER_TICK: Real = 11.0;
         const SECONDS: Real = 3.0;
         let fly = |mode: ImpulseMode| {
-            let mut w = World::default();
+            let mut w = World::new(WorldConfig {
+                impulse_mode: mode,
+                ..WorldConfig::default()
+            });
             let (id, _) = w
                 .spawn_trimmed(presets::trainer(), Vec3::new(0.0, 1000.0, 0.0), 0.0, 50.0)
                 .unwrap();
-            w.flight_mut(id).unwrap().set_impulse_mode(mode);
             assert_eq!(w.flight(id).unwrap().impulse_mode(), mode);
             let ticks = (SECONDS / w.dt()).round() as usize;
             let mut states = Vec::with_capacity(ticks);

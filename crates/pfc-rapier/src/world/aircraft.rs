@@ -84,7 +84,9 @@ impl World {
             .gust_seed
             .unwrap_or_else(|| default_gust_seed(self.config.seed, index));
         let replica = (self.config.role == Role::Replica).then(|| Replica::new(&aircraft));
-        (scene::start_flight(handle, aircraft, spawn, seed), replica)
+        let flight = scene::start_flight(handle, aircraft, spawn, seed)
+            .with_impulse_mode(self.config.impulse_mode);
+        (flight, replica)
     }
 
     /// Add an aircraft trimmed for steady level flight at `airspeed_ms` at `position`, pointing
@@ -114,7 +116,8 @@ impl World {
     /// pose and velocities, its inputs, a fresh flight model (engines at the spawn's RPM or at
     /// rest, wind clocks at zero, the spawn's gust seed or the world's default one for this id,
     /// signals recomputed for the spawn state at once, [`World::refresh_signals`]). The body, its
-    /// colliders, the id and the aircraft's own wind ([`World::set_aircraft_wind`]) stay.
+    /// colliders, the id, the aircraft's own wind ([`World::set_aircraft_wind`]) and its
+    /// [`ImpulseMode`](crate::ImpulseMode) stay.
     pub fn respawn(&mut self, id: AircraftId, spawn: &Spawn) -> Result<(), Error> {
         self.set_body_state(
             id,
@@ -127,7 +130,9 @@ impl World {
         )?;
         let slot = self.slot(id)?;
         let (handle, aircraft) = (slot.flight.handle(), slot.flight.aircraft().clone());
-        let (flight, replica) = self.start_flight(handle, aircraft, spawn, id.0);
+        let mode = slot.flight.impulse_mode();
+        let (mut flight, replica) = self.start_flight(handle, aircraft, spawn, id.0);
+        flight.set_impulse_mode(mode);
         let Some(slot) = self.slots.get_mut(id.0 as usize).and_then(Option::as_mut) else {
             return Err(Error::UnknownAircraft(id));
         };

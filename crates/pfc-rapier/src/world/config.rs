@@ -5,6 +5,8 @@ use pfc_core::math::Real;
 use pfc_core::model::GRAVITY;
 use rapier3d::prelude::{Group, InteractionGroups, InteractionTestMode};
 
+use crate::body::ImpulseMode;
+
 /// The collision group of every aircraft collider: they interact with the scene, never with each
 /// other, and AGL rays ignore them.
 pub const AIRCRAFT_GROUP: Group = Group::GROUP_1;
@@ -77,6 +79,13 @@ pub struct WorldConfig {
     pub ccd: bool,
     /// What happens to an aircraft's colliders while it cannot reach the scene.
     pub far_colliders: FarColliders,
+    /// How each aircraft's flight model hands its impulses to rapier, given to every aircraft at
+    /// spawn: [`ImpulseMode::Summed`] (the default: one linear and one angular impulse about the
+    /// centre of mass per tick, about 740 instructions fewer per aircraft-step) or
+    /// [`ImpulseMode::PerPoint`] (one `apply_impulse_at_point` per panel, engine and the
+    /// fuselage drag). The same physics, rounded differently ([`crate::body`]); one aircraft can
+    /// be switched later with `World::flight_mut(id)?.set_impulse_mode(..)`.
+    pub impulse_mode: ImpulseMode,
 }
 
 /// What happens to an aircraft's colliders while it is far from every scene collider.
@@ -105,6 +114,7 @@ impl Default for WorldConfig {
             role: Role::Authority,
             ccd: true,
             far_colliders: FarColliders::Keep,
+            impulse_mode: ImpulseMode::Summed,
         }
     }
 }
