@@ -21,7 +21,7 @@
 //! it, like [`crate::agl::height_above_ground`]; [`FlightBody::apply_gear_with`] takes the ray cast
 //! as a closure, for a scene with a query pipeline (the [`crate::World`] uses its own).
 
-use pfc_core::gear::{GearBody, GroundHit, StrutRay, gear_forces};
+use pfc_core::gear::{GearBody, GroundHit, StrutRay, WheelState, gear_forces};
 use pfc_core::math::{Real, Vec3, is_finite_vec};
 use rapier3d::prelude::*;
 
@@ -46,6 +46,17 @@ impl FlightBody {
                 })
                 .min_by(|a, b| a.1.time_of_impact.total_cmp(&b.1.time_of_impact))
         });
+    }
+
+    /// What [`FlightBody::apply_gear_with`] does when no strut ray can hit anything: every wheel
+    /// out of contact ([`WheelState::default`]), no force. The world calls it for an aircraft
+    /// whose strut rays are clear of every scene collider's box, instead of casting them.
+    pub(crate) fn gear_in_the_air(&mut self) {
+        let n = self.aircraft.wheels().len();
+        self.gear.clear();
+        self.gear.resize(n, WheelState::default());
+        self.gear_grounds.clear();
+        self.gear_grounds.resize(n, None);
     }
 
     /// [`FlightBody::apply_gear`] with the ray cast of your choice: `cast(bodies, ray, max_toi)`
@@ -131,5 +142,34 @@ impl FlightBody {
             }
         }
         self.gear_grounds = grounds;
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use crate::{Spawn, World, presets};
+
+    /// The trainer standing on the runway (every wheel in contact), then lifted 50 m: the wheel
+    /// states [`FlightBody::gear_in_the_air`] writes are those the strut rays give when they find
+    /// nothing, field for field.
+    #[test]
+    fn gear_in_the_air_is_what_rays_that_miss_give() {
+        let mut w = World::default();
+        let g = crate::world::gear_height(&presets::trainer());
+        let id = w.spawn(presets::trainer(), &Spawn::on_runway(g));
+        w.step();
+        assert!(w.flight(id).unwrap().gear().iter().all(|x| x.contact));
+        let mut lifted = w.body_state(id).unwrap();
+        lifted.position.y += 50.0;
+        w.set_body_state(id, &lifted).unwrap();
+        let mut cast = w.flight(id).unwrap().clone();
+        let mut skipped = cast.clone();
+        let colliders = w.colliders.clone();
+        cast.apply_gear(&mut w.bodies, &colliders, 1.0 / 120.0);
+        skipped.gear_in_the_air();
+        assert!(cast.gear().iter().all(|x| !x.contact), "{:?}", cast.gear());
+        assert_eq!(cast.gear(), skipped.gear());
+        assert_eq!(cast.gear_grounds, skipped.gear_grounds);
+        assert_eq!(cast.gear().len(), 3);
     }
 }

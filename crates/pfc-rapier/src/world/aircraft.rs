@@ -57,8 +57,10 @@ impl World {
             flight,
             colliders,
             agl: spawn.pose.position.y,
+            agl_cache: None,
             replica,
             radius: collider_radius(&aircraft),
+            gear_reach: gear_reach(&aircraft),
             colliders_on: true,
             near: true,
             wind: Vec3::zeros(),
@@ -308,6 +310,17 @@ impl WeatherSource for AircraftWeather<'_> {
 
 /// The radius of a sphere about the centre of mass that holds every collider of `aircraft`, and
 /// every wheel with its strut at full extension, m.
+/// Radius of a sphere about the centre of mass that holds every wheel's strut ray, top to end,
+/// m (0 without `[[gear]]`).
+fn gear_reach(aircraft: &Aircraft) -> Real {
+    let com = convert::array_to_rapier(aircraft.def().center_of_mass);
+    aircraft
+        .wheels()
+        .iter()
+        .map(|w| (convert::to_rapier_vec(w.strut_top()) - com).length() + w.ray_length())
+        .fold(0.0, Real::max)
+}
+
 fn collider_radius(aircraft: &Aircraft) -> Real {
     let def = aircraft.def();
     let com = convert::array_to_rapier(def.center_of_mass);

@@ -13,10 +13,16 @@
 //! - **AGL**: a ray cast straight down from each aircraft's origin, up to [`MAX_AGL_M`], into the
 //!   scene colliders. The aircraft itself, and every other aircraft, are excluded: terrain and
 //!   buildings under the aircraft count, a wingman flying below does not. Nothing hit reads as
-//!   [`MAX_AGL_M`].
+//!   [`MAX_AGL_M`]. Over the flat top of an axis-aligned box (the default ground is one), the
+//!   world computes the ray's answer without casting it, bit for bit, as long as the aircraft
+//!   stays in a square the last ray certified clear (the rule is in `world/agl_cache.rs`, and
+//!   [`AGL_TIE_MARGIN_M`] its one margin).
 //! - **Landing gear**: each substep, after an aircraft's flight model, one ray per `[[gear]]` wheel
 //!   down its strut into the scene (the same colliders as the AGL ray), and the core's wheel forces
-//!   applied at the contact points ([`crate::gear`]).
+//!   applied at the contact points ([`crate::gear`]). In a small fixed scene, an aircraft whose
+//!   sphere of strut rays (about its centre of mass, grown by 0.1 m) meets no scene collider's box
+//!   casts none: they could hit nothing, and the wheels read "no contact" exactly as the rays
+//!   would have.
 //! - **Touchdown and crash events**: after each rapier substep, which wheels and colliders of each
 //!   aircraft touch the scene, its first touchdown's sink rate and ground speed, and whether it
 //!   crashed ([`World::contacts`], [`crate::contact`]).
@@ -66,12 +72,15 @@
 //! | `aircraft.rs` | adding, removing, re-trimming, teleporting and respawning aircraft; each one's own steady wind |
 //! | `step.rs` | the fixed step and its planner: CCD, solver substeps, far colliders |
 //! | `agl.rs` | the AGL rays into the scene |
+//! | `agl_cache.rs` | AGL without a ray every tick: a flat top and an obstacle-free square, certified by the last ray |
 //! | `digest.rs` | [`World::digest`], a hash of a run |
 //!
-//! The children import each other downward only (`config` and `spawn` at the bottom, then
-//! `state`, then `agl`, then `aircraft`, then `step`); this file only declares and re-exports them.
+//! The children import each other downward only (`config`, `spawn` and `agl_cache` at the
+//! bottom, then `state`, then `agl`, then `aircraft`, then `step`); this file only declares and
+//! re-exports them.
 
 mod agl;
+mod agl_cache;
 mod aircraft;
 pub(crate) mod config;
 mod digest;
@@ -81,6 +90,7 @@ mod step;
 
 pub use crate::id::AircraftId;
 pub use agl::AGL_BRUTE_FORCE_MAX_COLLIDERS;
+pub use agl_cache::AGL_TIE_MARGIN_M;
 pub use config::{
     AIRCRAFT_GROUP, AIRCRAFT_GROUPS, DEFAULT_DT, FarColliders, GROUND_FRICTION,
     GROUND_HALF_EXTENT_M, GROUND_HALF_THICKNESS_M, Ground, MAX_AGL_M, RUNWAY_LENGTH_M,

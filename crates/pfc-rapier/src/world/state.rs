@@ -10,6 +10,7 @@ use pfc_core::signals::Signals;
 use pfc_core::wind::{ConstantWind, WeatherSource};
 use rapier3d::prelude::*;
 
+use super::agl_cache::AglCache;
 use super::config::{
     GROUND_FRICTION, GROUND_HALF_EXTENT_M, GROUND_HALF_THICKNESS_M, Ground, WorldConfig,
 };
@@ -28,9 +29,17 @@ pub(crate) struct Slot {
     pub(crate) flight: FlightBody,
     pub(crate) colliders: Vec<ColliderHandle>,
     pub(crate) agl: Real,
+    /// What the last AGL ray certified, so that the next ticks need none ([`super::agl_cache`]).
+    /// Not saved: the cached AGL has the ray's bits, so a restored aircraft that casts once more
+    /// flies the same.
+    #[cfg_attr(feature = "serde", serde(skip))]
+    pub(crate) agl_cache: Option<AglCache>,
     pub(crate) replica: Option<Replica>,
     /// Radius of a sphere about the centre of mass that holds every collider, m.
     pub(crate) radius: Real,
+    /// Radius of a sphere about the centre of mass that holds every wheel's strut ray, m: where
+    /// it meets no scene collider's box, the strut rays are not cast (they could hit nothing).
+    pub(crate) gear_reach: Real,
     /// Whether the aircraft's colliders are enabled (see [`FarColliders`]).
     pub(crate) colliders_on: bool,
     /// Whether the aircraft may reach the scene soon (see `World::apply_flight_models`).

@@ -7,6 +7,7 @@ use pfc_core::model::Environment;
 use rapier3d::prelude::*;
 
 use super::agl::{AGL_BRUTE_FORCE_MAX_COLLIDERS, cast_agl, cast_scene_ray, scene_colliders};
+use super::agl_cache::{cast_and_certify, scene_key};
 use super::aircraft::AircraftWeather;
 use super::config::{FarColliders, MAX_AGL_M, Role};
 use super::state::World;
@@ -169,6 +170,13 @@ impl World {
                 .is_some(),
         };
         let mut ccd = self.config.ccd && proximity == Proximity::Always;
+        // AGL from the last ray's certificate where it holds (`agl_cache`): a small fixed scene.
+        let cacheable = !moving_scene && !use_bvh && scene.len() <= AGL_BRUTE_FORCE_MAX_COLLIDERS;
+        let key = if cacheable {
+            scene_key(&self.colliders, &scene)
+        } else {
+            0
+        };
         let g = self.config.gravity.abs();
         for s in self.slots.iter_mut().flatten() {
             let handle = s.flight.handle();
@@ -176,16 +184,33 @@ impl World {
                 s.agl = MAX_AGL_M;
                 continue;
             };
-            let agl = cast_agl(
-                &self.broad_phase,
-                &self.narrow_phase,
-                &self.bodies,
-                &self.colliders,
-                &scene,
-                use_bvh,
-                Some(handle),
-                convert::to_core_vec(b.translation()),
-            );
+            let from = convert::to_core_vec(b.translation());
+            let cached = match &s.agl_cache {
+                Some(c) if cacheable => c.agl(key, from),
+                _ => None,
+            };
+            let agl = match cached {
+                Some(agl) => agl,
+                None if cacheable => {
+                    let (agl, cache) =
+                        cast_and_certify(&self.colliders, &scene, Some(handle), from, key);
+                    s.agl_cache = cache;
+                    agl
+                }
+                None => {
+                    s.agl_cache = None;
+                    cast_agl(
+                        &self.broad_phase,
+                        &self.narrow_phase,
+                        &self.bodies,
+                        &self.colliders,
+                        &scene,
+                        use_bvh,
+                        Some(handle),
+                        from,
+                    )
+                }
+            };
             s.agl = agl;
             // The world's weather plus the aircraft's own wind (`World::set_aircraft_wind`).
             let mut weather = AircraftWeather::new(&mut *self.weather, s.wind);
@@ -194,21 +219,37 @@ impl World {
                 agl,
             };
             s.flight.apply(&mut self.bodies, &mut env, h);
+            // A strut ray can only hit a scene collider whose box meets the sphere that holds
+            // every strut ray; where none does (a small fixed scene), the rays would miss.
+            let gear_clear = proximity == Proximity::List && {
+                let r = s.gear_reach + GEAR_MARGIN_M;
+                let c = self.bodies[handle].center_of_mass();
+                let sphere = Aabb::new(c - Vector::splat(r), c + Vector::splat(r));
+                !aabbs.iter().any(|a| a.intersects(&sphere))
+            };
             let (broad_phase, narrow_phase) = (&self.broad_phase, &self.narrow_phase);
-            s.flight
-                .apply_gear_with(&mut self.bodies, &self.colliders, h, |bodies, ray, max| {
-                    cast_scene_ray(
-                        broad_phase,
-                        narrow_phase,
-                        bodies,
-                        &self.colliders,
-                        &scene,
-                        use_bvh,
-                        Some(handle),
-                        ray,
-                        max,
-                    )
-                });
+            if gear_clear {
+                s.flight.gear_in_the_air();
+            } else {
+                s.flight.apply_gear_with(
+                    &mut self.bodies,
+                    &self.colliders,
+                    h,
+                    |bodies, ray, max| {
+                        cast_scene_ray(
+                            broad_phase,
+                            narrow_phase,
+                            bodies,
+                            &self.colliders,
+                            &scene,
+                            use_bvh,
+                            Some(handle),
+                            ray,
+                            max,
+                        )
+                    },
+                );
+            }
             let b = &mut self.bodies[handle];
             if b.is_ccd_enabled() != bullets {
                 b.enable_ccd(bullets);
@@ -288,6 +329,10 @@ enum Proximity {
     BroadPhase,
 }
 
+/// Extra room around the sphere of an aircraft's strut rays before they are skipped, m: far more
+/// than the rounding of the centre of mass and of the rays' ends (the scene's boxes are already
+/// loosened by rapier's prediction distance).
+const GEAR_MARGIN_M: Real = 0.1;
 /// Extra room around an aircraft's reach in the CCD proximity test, m.
 const CCD_MARGIN_M: Real = 1.0;
 /// Extra room around an aircraft's reach that makes it near the scene (colliders on with
