@@ -261,7 +261,8 @@ pub const MAGIC: [u8; 8] = *b"PFCSNAP\0";
 /// The format version [`WorldSnapshot::to_bytes`] writes and [`WorldSnapshot::from_bytes`]
 /// accepts. Bump it on any change to a saved type (see the [module](self) docs). Version 4 saves
 /// each flight body's [`crate::ImpulseMode`] (a world's aircraft fly summed by default, a loaded
-/// one used to come back per point and round differently); version 3 saves each flight body's
+/// one used to come back per point and round differently) and each aircraft's strut-ray reach
+/// (the sphere about its centre of mass that holds its wheels' rays); version 3 saves each flight body's
 /// contact report ([`crate::contact`]) and the contact signals; version 2 had neither, version 1
 /// no toe brakes and no wheel states.
 #[cfg(feature = "serde")]

@@ -100,12 +100,13 @@ impl AglCache {
         // rapier's ray against an axis-aligned box: the origin in the box's frame, the footprint
         // test along x and z, then the time of impact along −y.
         let (lx, lz) = (from.x - top.centre.x, from.z - top.centre.z);
-        if !(lx.abs() <= top.half.x && lz.abs() <= top.half.z) {
+        let footprint = lx.abs() <= top.half.x && lz.abs() <= top.half.z;
+        if !footprint {
             return None;
         }
         let toi = (from.y - top.centre.y) - top.half.y;
         // Below the top (inside the box, where the solid ray reads 0), or not a number: the ray.
-        if !(toi >= 0.0) {
+        if toi.is_nan() || toi < 0.0 {
             return None;
         }
         Some(toi.min(MAX_AGL_M))
@@ -204,7 +205,7 @@ pub(crate) fn cast_and_certify(
         let dz = (b.mins.z - from.z).max(from.z - b.maxs.z);
         clear = clear.min(dx.max(dz));
     }
-    if !(clear > 0.0) {
+    if clear.is_nan() || clear <= 0.0 {
         return (agl, None);
     }
     let cache = AglCache {
