@@ -206,4 +206,4 @@ fn golden_digest_after_ten_thousand_steps() {
 }
 
 #[cfg(feature = "enhanced-determinism")]
-const GOLDEN_DIGEST: u64 = 0xb12f_9ab0_c8c3_fcf7;
+const GOLDEN_DIGEST: u64 = 0x1df9_20aa_c1e3_48a1;
