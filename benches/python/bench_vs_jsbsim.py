@@ -367,9 +367,10 @@ def bench_pfc_fleet(pfc: Any, args: argparse.Namespace) -> dict[str, Any]:
     fleet = pfc.Fleet(PFC_AIRCRAFT, n=size, dt=DT)
     fleet.trim(airspeed=PFC_AIRSPEED_MS, altitude=PFC_ALT_M)
     controls = np.ascontiguousarray(fleet.controls, dtype=np.float32)
-    if controls.shape != (size, 5):
+    columns = len(pfc.CONTROL_COLUMNS)
+    if controls.shape != (size, columns):
         raise RuntimeError(
-            f"fleet.controls has shape {controls.shape}, expected ({size}, 5)"
+            f"fleet.controls has shape {controls.shape}, expected ({size}, {columns})"
         )
     step = fleet.step
 
