@@ -57,8 +57,10 @@ impl World {
             flight,
             colliders,
             agl: spawn.pose.position.y,
+            agl_cache: None,
             replica,
             radius: collider_radius(&aircraft),
+            gear_reach: gear_reach(&aircraft),
             colliders_on: true,
             near: true,
             wind: Vec3::zeros(),
@@ -84,7 +86,9 @@ impl World {
             .gust_seed
             .unwrap_or_else(|| default_gust_seed(self.config.seed, index));
         let replica = (self.config.role == Role::Replica).then(|| Replica::new(&aircraft));
-        (scene::start_flight(handle, aircraft, spawn, seed), replica)
+        let flight = scene::start_flight(handle, aircraft, spawn, seed)
+            .with_impulse_mode(self.config.impulse_mode);
+        (flight, replica)
     }
 
     /// Add an aircraft trimmed for steady level flight at `airspeed_ms` at `position`, pointing
@@ -114,7 +118,8 @@ impl World {
     /// pose and velocities, its inputs, a fresh flight model (engines at the spawn's RPM or at
     /// rest, wind clocks at zero, the spawn's gust seed or the world's default one for this id,
     /// signals recomputed for the spawn state at once, [`World::refresh_signals`]). The body, its
-    /// colliders, the id and the aircraft's own wind ([`World::set_aircraft_wind`]) stay.
+    /// colliders, the id, the aircraft's own wind ([`World::set_aircraft_wind`]) and its
+    /// [`ImpulseMode`](crate::ImpulseMode) stay.
     pub fn respawn(&mut self, id: AircraftId, spawn: &Spawn) -> Result<(), Error> {
         self.set_body_state(
             id,
@@ -127,7 +132,9 @@ impl World {
         )?;
         let slot = self.slot(id)?;
         let (handle, aircraft) = (slot.flight.handle(), slot.flight.aircraft().clone());
-        let (flight, replica) = self.start_flight(handle, aircraft, spawn, id.0);
+        let mode = slot.flight.impulse_mode();
+        let (mut flight, replica) = self.start_flight(handle, aircraft, spawn, id.0);
+        flight.set_impulse_mode(mode);
         let Some(slot) = self.slots.get_mut(id.0 as usize).and_then(Option::as_mut) else {
             return Err(Error::UnknownAircraft(id));
         };
@@ -303,6 +310,17 @@ impl WeatherSource for AircraftWeather<'_> {
 
 /// The radius of a sphere about the centre of mass that holds every collider of `aircraft`, and
 /// every wheel with its strut at full extension, m.
+/// Radius of a sphere about the centre of mass that holds every wheel's strut ray, top to end,
+/// m (0 without `[[gear]]`).
+fn gear_reach(aircraft: &Aircraft) -> Real {
+    let com = convert::array_to_rapier(aircraft.def().center_of_mass);
+    aircraft
+        .wheels()
+        .iter()
+        .map(|w| (convert::to_rapier_vec(w.strut_top()) - com).length() + w.ray_length())
+        .fold(0.0, Real::max)
+}
+
 fn collider_radius(aircraft: &Aircraft) -> Real {
     let def = aircraft.def();
     let com = convert::array_to_rapier(def.center_of_mass);
