@@ -74,6 +74,7 @@ MARKING = np.array([235, 235, 235], np.float64)
 OUTLINE = (30, 30, 30)
 TARGET = (255, 215, 0)
 TARGET_DIM = (200, 120, 40)
+#: Panels by what moves them: fixed, flaps, ailerons, elevator, rudder (pfc.replay uses them too).
 PANEL_RGB = {
     "none": (230, 230, 235),
     "flaps": (150, 190, 255),

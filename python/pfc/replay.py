@@ -60,6 +60,7 @@ import numpy as np
 
 import pfc
 from pfc._pfc import _record_row
+from pfc.render import PANEL_RGB  # panels by what moves them, the same colours as the chase view
 
 __all__ = [
     "Recorder",
@@ -106,14 +107,6 @@ RUNWAY_RGB = (70, 70, 74)
 MARKING_RGB = (235, 235, 235)
 TRAIL_RGB = (255, 200, 40)
 WIND_RGB = (0, 255, 255)
-#: Panels by what moves them: fixed, flaps, ailerons, elevator, rudder.
-PANEL_RGB = {
-    "none": (225, 225, 230),
-    "flaps": (150, 190, 255),
-    "aileron": (255, 140, 60),
-    "elevator": (255, 90, 90),
-    "rudder": (190, 120, 255),
-}
 #: Values before the signals in a buffered record: position 3, attitude 4, wind 3.
 _POSE = 10
 #: Entity folder of the dimensionless signals (``SIGNAL_UNITS`` says ``"1"``).
