@@ -13,14 +13,14 @@ PY_TARGET := $(CURDIR)/target/py
 export CARGO_TERM_COLOR := never
 
 .PHONY: demo test lint check-imports fmt-check clippy doc test-rust test-determinism test-nostd test-python \
-	venv install-cli install-dev bench bench-python pictures validate soak fuzz fuzz-smoke fuzz-install test-fuzz clean
+	venv install-cli install-dev bench bench-python pictures validate soak fuzz fuzz-smoke fuzz-install test-fuzz test-bevy bevy-checks bench-bevy clean
 
 ## demo: set everything up and fly the default aircraft (the trainer): takeoff, climb, 180° turn.
 demo: install-cli
 	$(VENV)/bin/pfc fly --plot flight.png --csv flight.csv
 
 ## test: every check, as CI runs it.
-test: lint test-rust test-determinism test-nostd test-fuzz test-python
+test: lint test-rust test-determinism test-nostd test-fuzz test-bevy test-python
 	@echo "make test: all checks passed"
 
 lint: check-imports fmt-check clippy doc
@@ -172,6 +172,31 @@ fuzz-smoke: fuzz-install
 		$(FUZZ) run $(FUZZ_BUILD_FLAGS) $$t "$$tmp/$$t" fuzz/regressions/$$t -- \
 			$(FUZZ_RUN_FLAGS) -max_total_time=$(FUZZ_SMOKE_SECONDS); \
 	done
+
+## test-bevy (in make test): crates/pfc-bevy, the Bevy plugin on bevy_rapier3d, its own workspace
+## (like fuzz/). bevy 0.20 declares rust-version 1.97.1, newer than this machine's stable
+## toolchain, so until stable Rust 1.97.1 is the machine's toolchain it builds on nightly with
+## --ignore-rust-version, in its own target dir (target/bevy). Where no nightly toolchain exists it
+## says so and skips. fmt, clippy -D warnings, the headless tests, the docs.
+BEVY_DIR := crates/pfc-bevy
+BEVY_CARGO := $(CARGO) +nightly
+BEVY_FLAGS := --ignore-rust-version --target-dir $(CURDIR)/target/bevy
+test-bevy:
+	@if rustup toolchain list 2>/dev/null | grep -q '^nightly'; then \
+		$(MAKE) --no-print-directory bevy-checks; \
+	else \
+		echo "test-bevy: no nightly toolchain (bevy 0.20 needs rust 1.97.1), so crates/pfc-bevy is not built"; \
+	fi
+
+bevy-checks:
+	cd $(BEVY_DIR) && $(BEVY_CARGO) fmt -- --check
+	cd $(BEVY_DIR) && $(BEVY_CARGO) clippy $(BEVY_FLAGS) --all-targets -- -D warnings
+	cd $(BEVY_DIR) && $(BEVY_CARGO) test $(BEVY_FLAGS)
+	cd $(BEVY_DIR) && RUSTDOCFLAGS="-D warnings" $(BEVY_CARGO) doc $(BEVY_FLAGS) --no-deps
+
+## bench-bevy: the plugin against pfc-rapier's World at 256 aircraft (numbers in docs/benchmarks.md).
+bench-bevy:
+	cd $(BEVY_DIR) && $(BEVY_CARGO) bench $(BEVY_FLAGS) --bench plugin_bench -- --warm-up-time 1 --measurement-time 5
 
 clean:
 	$(CARGO) clean

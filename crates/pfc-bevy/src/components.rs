@@ -1,0 +1,103 @@
+//! The components of an aircraft entity and the [`Weather`] resource.
+//!
+//! An aircraft entity carries [`Aircraft`] (the definition and, from its first physics step on,
+//! the flight model), [`FlightControls`] (what the pilot or an agent commands, read every step)
+//! and [`FlightSignals`] (the instruments, written every step), beside bevy_rapier's rigid-body
+//! components that [`crate::spawn_aircraft`] inserts.
+
+use std::sync::Arc;
+
+use bevy::prelude::*;
+use bevy_rapier3d::rapier::prelude::ColliderHandle;
+use pfc_core::aircraft::Aircraft as Definition;
+use pfc_core::model::Inputs;
+use pfc_core::signals::Signals;
+use pfc_core::wind::{ConstantWind, WeatherSource};
+use pfc_rapier::{FlightBody, Spawn};
+
+/// An aircraft: its validated definition, how it starts, and its flight model.
+///
+/// The flight model ([`FlightBody`]) needs the rapier handle of the entity's rigid body, which
+/// bevy_rapier assigns when it inserts the body in its physics step; so [`Aircraft::flight`] is
+/// `None` until the first physics step that sees the body, and then the plugin builds it from
+/// [`Aircraft::spawn`] (engines at the spawn's RPM, its inputs and gust seed), exactly as
+/// `pfc_rapier::World::spawn` does.
+#[derive(Component)]
+#[require(FlightControls, FlightSignals)]
+pub struct Aircraft {
+    definition: Arc<Definition>,
+    spawn: Spawn,
+    pub(crate) collider_entities: Vec<Entity>,
+    pub(crate) collider_handles: Vec<ColliderHandle>,
+    pub(crate) flight: Option<FlightBody>,
+}
+
+impl Aircraft {
+    /// An aircraft of `definition` that starts as `spawn` says. [`crate::spawn_aircraft`] builds
+    /// the whole entity (rigid body, colliders, mass); this component alone flies nothing.
+    pub fn new(definition: impl Into<Arc<Definition>>, spawn: Spawn) -> Self {
+        Self {
+            definition: definition.into(),
+            spawn,
+            collider_entities: Vec::new(),
+            collider_handles: Vec::new(),
+            flight: None,
+        }
+    }
+
+    /// The validated definition.
+    pub fn definition(&self) -> &Arc<Definition> {
+        &self.definition
+    }
+
+    /// How the aircraft starts (pose, velocities, inputs, engine RPM, gust seed).
+    pub fn spawn(&self) -> &Spawn {
+        &self.spawn
+    }
+
+    /// The flight model, from the first physics step on (`None` before it).
+    pub fn flight(&self) -> Option<&FlightBody> {
+        self.flight.as_ref()
+    }
+
+    /// The flight model, to set engine RPM, flaps or the impulse mode directly.
+    pub fn flight_mut(&mut self) -> Option<&mut FlightBody> {
+        self.flight.as_mut()
+    }
+
+    /// The entities of the aircraft's colliders, in the definition's order (children of the
+    /// aircraft entity).
+    pub fn collider_entities(&self) -> &[Entity] {
+        &self.collider_entities
+    }
+}
+
+/// What the aircraft is commanded: the core's [`Inputs`] (stick, pedals, throttle, flap lever,
+/// brakes in [`Inputs::controls`]; hull health, engine failures). The plugin hands them to the
+/// flight model at every physics step.
+#[derive(Component, Clone, Copy, Debug, Default, PartialEq)]
+pub struct FlightControls(pub Inputs);
+
+/// The instrument signals of the last physics step (airspeed in km/h, altitude and AGL in m,
+/// attitude in degrees, RPM, load factor, contact flags: [`Signals`] lists each with its unit).
+/// Zero until the first physics step.
+#[derive(Component, Clone, Debug, Default, PartialEq)]
+pub struct FlightSignals(pub Signals);
+
+/// The weather every aircraft flies in: any [`WeatherSource`] (calm by default). The core samples
+/// it at 2 Hz per aircraft and adds its gusts.
+#[derive(Resource)]
+pub struct Weather(pub Box<dyn WeatherSource + Send + Sync>);
+
+impl Weather {
+    /// Weather from any source.
+    pub fn new(source: impl WeatherSource + Send + Sync + 'static) -> Self {
+        Self(Box::new(source))
+    }
+}
+
+impl Default for Weather {
+    fn default() -> Self {
+        Self::new(ConstantWind::calm())
+    }
+}

@@ -1,0 +1,158 @@
+//! [`spawn_aircraft`]: an aircraft entity with everything the flight model needs from
+//! bevy_rapier, built as `pfc_rapier::scene::insert_aircraft` builds a rapier body:
+//!
+//! | what | how | why (pfc-rapier's `FlightBody` docs) |
+//! |---|---|---|
+//! | a dynamic rigid body at the spawn's pose and velocities | `RigidBody::Dynamic`, `Transform`, `Velocity` | |
+//! | the definition's mass, centre of mass and principal inertia | `AdditionalMassProperties` | colliders of default density would make a 5.9 kg trainer |
+//! | massless colliders, one child entity each, in the definition's order | `Collider`, `ColliderMassProperties` of no mass, friction and restitution combined by `Min` | the body's mass is exactly the definition's |
+//! | the mass computed before the first step | the plugin calls rapier's `recompute_mass_properties_from_colliders` when it builds the flight model | impulses before the first step would be lost |
+//! | no sleeping | `Sleeping::disabled()` | a sleeping body ignores impulses |
+//! | the aircraft collision group | `CollisionGroups`/`SolverGroups` of `pfc_rapier::world::AIRCRAFT_GROUPS` | aircraft never collide with each other; AGL and wheel rays ignore them |
+//! | the speed cap lifted, one solver substep | the plugin sets the context's integration parameters | see `pfc_rapier::scene::integration_parameters` |
+//!
+//! Keep [`pfc_rapier::world::AIRCRAFT_GROUP`] out of your own colliders' memberships.
+
+use std::sync::Arc;
+
+use bevy::prelude::*;
+use bevy_rapier3d::prelude::*;
+use pfc_core::aircraft::{Aircraft as Definition, ColliderKind};
+use pfc_core::math::{Real, Vec3 as CoreVec3};
+use pfc_rapier::world::AIRCRAFT_GROUPS;
+use pfc_rapier::{Error, Spawn, Trim, scene, trim};
+
+use crate::components::{Aircraft, FlightControls};
+use crate::convert::{to_bevy_quat, to_bevy_vec};
+
+/// Spawn an aircraft entity of `definition` where `spawn` starts it (see the [module](self)
+/// docs), with its colliders as children. Returns the aircraft entity; it flies from the next
+/// physics step on.
+pub fn spawn_aircraft(
+    commands: &mut Commands,
+    definition: impl Into<Arc<Definition>>,
+    spawn: &Spawn,
+) -> Entity {
+    let definition: Arc<Definition> = definition.into();
+    let entity = commands.spawn_empty().id();
+    insert_aircraft(commands, entity, definition, spawn);
+    entity
+}
+
+/// Spawn `definition` trimmed for steady level flight at `airspeed_ms` (m/s, calm air) at
+/// `position` (m, world frame; the trim's altitude is `position.y`), toward `heading_deg` (deg,
+/// 0 along −Z): the trim's attitude, velocity, controls and engine RPM, as
+/// `pfc_rapier::World::spawn_trimmed` does in calm air.
+pub fn spawn_trimmed(
+    commands: &mut Commands,
+    definition: impl Into<Arc<Definition>>,
+    position: CoreVec3,
+    heading_deg: Real,
+    airspeed_ms: Real,
+) -> Result<(Entity, Trim), Error> {
+    let definition: Arc<Definition> = definition.into();
+    let spawn = trimmed_spawn(&definition, position, heading_deg, airspeed_ms)?;
+    let entity = spawn_aircraft(commands, definition, &spawn.0);
+    Ok((entity, spawn.1))
+}
+
+/// The [`Spawn`] of a trimmed start (see [`spawn_trimmed`]) and its trim.
+pub fn trimmed_spawn(
+    definition: &Definition,
+    position: CoreVec3,
+    heading_deg: Real,
+    airspeed_ms: Real,
+) -> Result<(Spawn, Trim), Error> {
+    let t = trim::level(definition, airspeed_ms, position.y)?;
+    let body = scene::trimmed_body_state(position, heading_deg, &t);
+    let spawn = Spawn::new(pfc_rapier::AircraftPose::new(
+        body.position,
+        body.orientation,
+    ))
+    .velocity(body.linear_velocity)
+    .controls(t.controls())
+    .engine_rpm(t.rpm);
+    Ok((spawn, t))
+}
+
+/// Insert the aircraft components on `entity` and spawn its colliders as children; returns the
+/// collider entities in the definition's order.
+pub(crate) fn insert_aircraft(
+    commands: &mut Commands,
+    entity: Entity,
+    definition: Arc<Definition>,
+    spawn: &Spawn,
+) -> Vec<Entity> {
+    let def = definition.def();
+    let [cx, cy, cz] = def.center_of_mass;
+    let [ix, iy, iz] = def.inertia;
+    let mass = MassProperties {
+        local_center_of_mass: Vec3::new(cx, cy, cz),
+        mass: def.mass,
+        principal_inertia_local_frame: Quat::IDENTITY,
+        principal_inertia: Vec3::new(ix, iy, iz),
+    };
+    let groups = CollisionGroups::new(
+        Group::from_bits_truncate(AIRCRAFT_GROUPS.memberships.bits()),
+        Group::from_bits_truncate(AIRCRAFT_GROUPS.filter.bits()),
+    );
+    let solver = SolverGroups::new(groups.memberships, groups.filters);
+    let mut children = Vec::with_capacity(def.colliders.len());
+    for c in &def.colliders {
+        let shape = match c.kind {
+            ColliderKind::Cuboid => {
+                let [x, y, z] = c.half_extents;
+                Collider::cuboid(x, y, z)
+            }
+            ColliderKind::Ball => Collider::ball(c.radius),
+            ColliderKind::Capsule => Collider::capsule_z(c.half_height, c.radius),
+        };
+        let [ox, oy, oz] = c.position;
+        let offset = Vec3::new(ox, oy, oz);
+        let child = commands
+            .spawn((
+                shape,
+                Transform::from_translation(offset),
+                // No mass, its centre at the body origin: the body's mass properties stay exactly
+                // the definition's (see pfc_rapier::scene's `massless_at`).
+                ColliderMassProperties::MassProperties(MassProperties {
+                    local_center_of_mass: -offset,
+                    ..Default::default()
+                }),
+                Friction {
+                    coefficient: c.friction,
+                    combine_rule: CoefficientCombineRule::Min,
+                },
+                Restitution {
+                    coefficient: c.restitution,
+                    combine_rule: CoefficientCombineRule::Min,
+                },
+                groups,
+                solver,
+                ChildOf(entity),
+            ))
+            .id();
+        children.push(child);
+    }
+    let mut aircraft = Aircraft::new(definition, spawn.clone());
+    aircraft.collider_entities = children.clone();
+    commands.entity(entity).insert((
+        aircraft,
+        FlightControls(spawn.inputs),
+        RigidBody::Dynamic,
+        Transform {
+            translation: to_bevy_vec(spawn.pose.position),
+            rotation: to_bevy_quat(spawn.pose.orientation),
+            ..Default::default()
+        },
+        Velocity {
+            linvel: to_bevy_vec(spawn.velocity),
+            angvel: to_bevy_vec(spawn.angular_velocity),
+        },
+        AdditionalMassProperties::MassProperties(mass),
+        Sleeping::disabled(),
+        // rapier's own CCD against fixed colliders stays; bullet CCD off, as in pfc-rapier.
+        Ccd::disabled(),
+    ));
+    children
+}

@@ -1,0 +1,290 @@
+//! The plugin's systems around bevy_rapier's step, in the schedule bevy_rapier runs in:
+//!
+//! 1. [`configure_contexts`] (once per new rapier context): rapier's 400 m/s speed cap lifted and
+//!    one solver substep (`pfc_rapier::scene::integration_parameters` says why).
+//! 2. [`apply_flight_models`], after bevy_rapier's `SyncBackend` (so new bodies exist in its
+//!    rigid-body set) and before its `StepSimulation`: for each aircraft, the AGL ray, the flight
+//!    model (`FlightBody::apply`), the landing gear; a new aircraft first gets its flight model
+//!    and its mass computed.
+//! 3. bevy_rapier steps the simulation.
+//! 4. [`observe_contacts`], after `StepSimulation`: touchdown and crash from rapier's narrow
+//!    phase, [`Touchdown`]/[`Crash`] messages, and the [`FlightSignals`] of the step.
+//!
+//! The flight model needs the step bevy_rapier is about to take, one per schedule run: it reads
+//! bevy_rapier's [`TimestepMode`]. `Fixed { dt, substeps: 1 }` steps `dt` every run (with the
+//! plugins in `PostUpdate`, one step per frame, whatever the frame took; in `FixedUpdate`, one
+//! per fixed tick). `Variable { max_dt, time_scale, substeps: 1 }` steps the frame's (or the
+//! fixed tick's) `Time` delta, capped. `Interpolated` may step several times per run, with no
+//! hook between its steps: the plugin refuses it (it logs an error once and applies nothing).
+//! More than one substep is applied as one flight-model tick of the whole `dt` before them
+//! (the velocity change is the same, the positions differ slightly): prefer `substeps: 1`.
+
+use bevy::prelude::*;
+use bevy_rapier3d::plugin::context::{
+    DefaultRapierContext, RapierContextColliders, RapierContextSimulation, RapierRigidBodySet,
+};
+use bevy_rapier3d::prelude::*;
+use bevy_rapier3d::rapier::prelude::{
+    ColliderSet, NarrowPhase, Ray, RigidBodyHandle, RigidBodySet, Vector,
+};
+use pfc_core::math::{Real, Vec3 as CoreVec3, is_finite_vec};
+use pfc_core::model::Environment;
+use pfc_rapier::agl::{agl_filter, height_above_ground};
+use pfc_rapier::scene::{CONTACT_SOLVER_ITERATIONS, FLIGHT_SOLVER_ITERATIONS};
+use pfc_rapier::world::MAX_AGL_M;
+use pfc_rapier::{FlightBody, convert};
+
+use crate::components::{Aircraft, FlightControls, FlightSignals, Weather};
+use crate::events::{Crash, Touchdown};
+
+/// Height above the scene within which an aircraft gets rapier's contact substeps back
+/// ([`CONTACT_SOLVER_ITERATIONS`]), m: the largest preset's half span (8 m) plus a step's travel
+/// at the guards' 600 m/s clamp at 60 Hz (10 m), rounded up. Higher up nothing can touch within
+/// the step, and one substep keeps level flight level.
+pub const NEAR_SCENE_AGL_M: Real = 20.0;
+
+/// The plugin's clock and step bookkeeping.
+#[derive(Resource, Debug, Default)]
+pub struct FlightClock {
+    /// Simulation time at the start of the next physics step, s.
+    pub time_s: f64,
+    /// Physics steps the plugin flew.
+    pub steps: u64,
+    /// The step of the current schedule run, s (`None` when bevy_rapier does not step).
+    pub(crate) current_dt: Option<Real>,
+    pub(crate) warned: bool,
+}
+
+/// Lift rapier's speed cap and plan one solver substep on every new rapier context.
+pub fn configure_contexts(
+    mut contexts: Query<&mut RapierContextSimulation, Added<RapierContextSimulation>>,
+) {
+    for mut sim in &mut contexts {
+        let p = &mut sim.integration_parameters;
+        p.normalized_max_linear_velocity = Real::MAX;
+        p.num_solver_iterations = FLIGHT_SOLVER_ITERATIONS;
+    }
+}
+
+/// The step bevy_rapier takes in this schedule run, s, or `None` (no step, or `Interpolated`).
+fn step_dt(mode: &TimestepMode, time: &Time) -> Result<Option<Real>, &'static str> {
+    let dt = match *mode {
+        TimestepMode::Fixed { dt, .. } => dt,
+        TimestepMode::Variable {
+            max_dt, time_scale, ..
+        } => (time.delta_secs() * time_scale).min(max_dt),
+        TimestepMode::Interpolated { .. } => {
+            return Err(
+                "pfc-bevy: TimestepMode::Interpolated may run several rapier steps per schedule \
+                 run with no hook between them; use TimestepMode::Fixed or Variable (aircraft \
+                 fly no flight model until then)",
+            );
+        }
+    };
+    Ok((dt.is_finite() && dt > 0.0).then_some(dt))
+}
+
+/// The flight model of every aircraft for the step bevy_rapier takes next (see the
+/// [module](self) docs).
+#[allow(clippy::too_many_arguments)]
+pub fn apply_flight_models(
+    mut contexts: Query<
+        (
+            &mut RapierContextSimulation,
+            &mut RapierRigidBodySet,
+            &RapierContextColliders,
+            &RapierConfiguration,
+        ),
+        With<DefaultRapierContext>,
+    >,
+    mut aircraft: Query<(Entity, &mut Aircraft, &FlightControls)>,
+    new_colliders: Query<(), Added<RapierColliderHandle>>,
+    mut weather: ResMut<Weather>,
+    mut clock: ResMut<FlightClock>,
+    mode: Res<TimestepMode>,
+    time: Res<Time>,
+) {
+    clock.current_dt = None;
+    let dt = match step_dt(&mode, &time) {
+        Ok(Some(dt)) => dt,
+        Ok(None) => return,
+        Err(message) => {
+            if !clock.warned {
+                error!("{message}");
+                clock.warned = true;
+            }
+            return;
+        }
+    };
+    let Ok((sim, mut set, colliders, config)) = contexts.single_mut() else {
+        return;
+    };
+    if !config.physics_pipeline_active {
+        return;
+    }
+    clock.current_dt = Some(dt);
+    // rapier's broad phase learns of colliders during a step: before the first one, and when
+    // colliders were added since the last, the rays test the colliders one by one.
+    let broad_phase_current = clock.steps > 0 && new_colliders.is_empty();
+    let set = &mut *set;
+    let scene = &colliders.colliders;
+    for (entity, mut a, controls) in &mut aircraft {
+        let Some(&handle) = set.entity2body().get(&entity) else {
+            continue;
+        };
+        let a = &mut *a;
+        if a.flight.as_ref().map(FlightBody::handle) != Some(handle) {
+            start_flight(a, handle, set, colliders);
+        }
+        let Some(flight) = a.flight.as_mut() else {
+            continue;
+        };
+        flight.inputs = controls.0;
+        let bodies = &mut set.bodies;
+        let Some(body) = bodies.get(handle) else {
+            continue;
+        };
+        let here = convert::to_core_vec(body.translation());
+        let agl = if broad_phase_current {
+            cast_down(
+                &sim.broad_phase,
+                &sim.narrow_phase,
+                bodies,
+                scene,
+                handle,
+                here,
+            )
+        } else {
+            height_above_ground(bodies, scene, Some(handle), here)
+        };
+        let mut env = Environment {
+            weather: &mut *weather.0,
+            agl,
+        };
+        flight.apply(bodies, &mut env, dt);
+        if broad_phase_current {
+            let (bp, np) = (&sim.broad_phase, &sim.narrow_phase);
+            flight.apply_gear_with(bodies, scene, dt, |bodies, ray, max| {
+                bp.as_query_pipeline(
+                    np.query_dispatcher(),
+                    bodies,
+                    scene,
+                    agl_filter(Some(handle)),
+                )
+                .cast_ray_and_get_normal(ray, max, true)
+            });
+        } else {
+            flight.apply_gear(bodies, scene, dt);
+        }
+        if let Some(body) = bodies.get_mut(handle) {
+            let extra = if agl < NEAR_SCENE_AGL_M {
+                CONTACT_SOLVER_ITERATIONS - FLIGHT_SOLVER_ITERATIONS
+            } else {
+                0
+            };
+            if body.additional_solver_iterations() != extra {
+                body.set_additional_solver_iterations(extra);
+            }
+        }
+    }
+}
+
+/// Build the flight model of a new aircraft (or of one whose body bevy_rapier re-created), as
+/// `pfc_rapier::World::spawn` does, and compute the body's mass now: rapier would only at the
+/// step, and the first tick's impulses would be lost.
+fn start_flight(
+    a: &mut Aircraft,
+    handle: RigidBodyHandle,
+    set: &mut RapierRigidBodySet,
+    colliders: &RapierContextColliders,
+) {
+    let spawn = a.spawn().clone();
+    let mut flight = FlightBody::with_gust_seed(
+        handle,
+        a.definition().clone(),
+        spawn.gust_seed.unwrap_or(0.0),
+    );
+    flight.inputs = spawn.inputs;
+    if let Some(rpm) = spawn.engine_rpm {
+        flight.state_mut().set_engine_rpm(rpm);
+    }
+    if let Some(body) = set.bodies.get_mut(handle) {
+        body.recompute_mass_properties_from_colliders(&colliders.colliders);
+    }
+    a.collider_handles = a
+        .collider_entities
+        .iter()
+        .filter_map(|e| colliders.entity2collider().get(e).copied())
+        .collect();
+    a.flight = Some(flight);
+}
+
+/// The AGL ray through bevy_rapier's query pipeline, m, up to [`MAX_AGL_M`].
+fn cast_down(
+    broad_phase: &bevy_rapier3d::rapier::prelude::BroadPhaseBvh,
+    narrow_phase: &NarrowPhase,
+    bodies: &RigidBodySet,
+    colliders: &ColliderSet,
+    exclude: RigidBodyHandle,
+    from: CoreVec3,
+) -> Real {
+    if !is_finite_vec(&from) {
+        return MAX_AGL_M;
+    }
+    let qp = broad_phase.as_query_pipeline(
+        narrow_phase.query_dispatcher(),
+        bodies,
+        colliders,
+        agl_filter(Some(exclude)),
+    );
+    let ray = Ray::new(convert::to_rapier_vec(from), Vector::new(0.0, -1.0, 0.0));
+    match qp.cast_ray(&ray, MAX_AGL_M, true) {
+        Some((_, toi)) => toi,
+        None => MAX_AGL_M,
+    }
+}
+
+/// After bevy_rapier's step: contacts, touchdown and crash messages, signals (see the
+/// [module](self) docs).
+pub fn observe_contacts(
+    contexts: Query<
+        (&RapierContextSimulation, &RapierContextColliders),
+        With<DefaultRapierContext>,
+    >,
+    mut aircraft: Query<(Entity, &mut Aircraft, &mut FlightSignals)>,
+    mut clock: ResMut<FlightClock>,
+    mut touchdowns: MessageWriter<Touchdown>,
+    mut crashes: MessageWriter<Crash>,
+) {
+    let Some(dt) = clock.current_dt.take() else {
+        return;
+    };
+    let Ok((sim, colliders)) = contexts.single() else {
+        return;
+    };
+    let time = clock.time_s;
+    for (entity, mut a, mut signals) in &mut aircraft {
+        let a = &mut *a;
+        let Some(flight) = a.flight.as_mut() else {
+            continue;
+        };
+        let before = (flight.contacts().touchdown, flight.contacts().crash);
+        flight.observe_contacts(
+            &colliders.colliders,
+            &sim.narrow_phase,
+            &a.collider_handles,
+            time,
+            dt,
+        );
+        let report = flight.contacts();
+        if let (None, Some(touchdown)) = (before.0, report.touchdown) {
+            touchdowns.write(Touchdown { entity, touchdown });
+        }
+        if let (None, Some(crash)) = (before.1, report.crash) {
+            crashes.write(Crash { entity, crash });
+        }
+        signals.0.clone_from(flight.signals());
+    }
+    clock.time_s += f64::from(dt);
+    clock.steps += 1;
+}
