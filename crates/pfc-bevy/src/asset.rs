@@ -110,7 +110,7 @@ pub fn spawn_from_assets(
             insert_aircraft(&mut commands, entity, asset.aircraft.clone(), &wait.spawn);
         } else if let LoadState::Failed(e) = server.load_state(&wait.handle) {
             let error = e.to_string();
-            error!("pfc-bevy: aircraft of {entity}: {error}");
+            log::error!("pfc-bevy: aircraft of {entity}: {error}");
             commands.entity(entity).remove::<AircraftFromAsset>();
             failures.write(AircraftLoadFailed { entity, error });
         }

@@ -71,6 +71,8 @@
 pub mod asset;
 pub mod components;
 pub mod convert;
+#[cfg(feature = "debug-gizmos")]
+pub mod debug;
 pub mod events;
 pub mod spawn;
 pub mod step;
@@ -83,6 +85,8 @@ use bevy::prelude::*;
 use bevy_rapier3d::prelude::PhysicsSet;
 
 pub use asset::{AircraftAsset, AircraftFromAsset, AircraftLoadFailed, AircraftLoader};
+#[cfg(feature = "debug-gizmos")]
+pub use debug::{DebugDraw, PfcDebugPlugin};
 pub use components::{Aircraft, FlightControls, FlightSignals, Weather};
 pub use events::{Crash, Touchdown};
 pub use spawn::{spawn_aircraft, spawn_trimmed, trimmed_spawn};

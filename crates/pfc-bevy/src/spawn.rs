@@ -146,8 +146,8 @@ pub(crate) fn insert_aircraft(
             ..Default::default()
         },
         Velocity {
-            linvel: to_bevy_vec(spawn.velocity),
-            angvel: to_bevy_vec(spawn.angular_velocity),
+            linear: to_bevy_vec(spawn.velocity),
+            angular: to_bevy_vec(spawn.angular_velocity),
         },
         AdditionalMassProperties::MassProperties(mass),
         Sleeping::disabled(),

@@ -110,7 +110,7 @@ pub fn apply_flight_models(
         Ok(None) => return,
         Err(message) => {
             if !clock.warned {
-                error!("{message}");
+                log::error!("{message}");
                 clock.warned = true;
             }
             return;

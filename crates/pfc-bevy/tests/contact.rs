@@ -37,22 +37,23 @@ fn drop(
     (touchdowns, crashes, w.contacts(id).unwrap().clone())
 }
 
-/// Released level with its wheels 0.5 m above the runway, engine off: one touchdown at a sink
-/// rate of about √(2·g·0.5 m) = 3.13 m/s (the free fall of 0.5 m), the World's to 1 %, no crash.
+/// Released level with its wheels 0.1 m above their static compression over the runway, engine
+/// off: it falls freely until the wheels touch, so the one touchdown's sink rate is g·t at the
+/// touchdown's time t (1 %); the World's sink rate to 1 % and its time exactly; no crash in
+/// either. (From 0.5 m, 3.1 m/s, both crash by overload at 5.4 g.)
 #[test]
 fn a_drop_on_the_gear_is_one_touchdown() {
-    const DROP_M: Real = 0.5;
+    const DROP_M: Real = 0.1;
     let h = gear_height(&presets::trainer());
     let spawn = Spawn::new(AircraftPose::at(Vec3::new(0.0, h + DROP_M, 0.0)));
     let (touchdowns, crashes, reference) = drop(&spawn, 240);
     assert_eq!(touchdowns.len(), 1, "{touchdowns:?}");
-    assert!(crashes.is_empty(), "{crashes:?}");
+    assert!(crashes.is_empty() && reference.crash.is_none(), "{crashes:?}");
     let t = touchdowns[0].touchdown;
-    let expect = (2.0 * 9.81 * DROP_M).sqrt();
-    assert!(
-        (t.sink_rate_ms - expect).abs() < 0.1,
-        "{t:?}, expected {expect}"
-    );
+    let free_fall = 9.81 * t.time_s as Real;
+    assert!(rel(t.sink_rate_ms, free_fall) < 0.01, "{t:?}, g·t = {free_fall}");
+    // It touched within the drop: before the 0.1 m of free fall took √(2·0.1/g) = 0.143 s.
+    assert!(t.time_s < (2.0 * f64::from(DROP_M) / 9.81).sqrt(), "{t:?}");
     let r = reference.touchdown.unwrap();
     assert!(rel(t.sink_rate_ms, r.sink_rate_ms) < 0.01, "{t:?} vs {r:?}");
     assert_eq!(t.time_s, r.time_s);

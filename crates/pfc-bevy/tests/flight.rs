@@ -67,16 +67,18 @@ fn trimmed_trainer_flies_level_for_a_minute_as_the_world_does() {
 
 /// The same flight in `FixedUpdate` (a fixed tick of dt, a manual clock of dt a frame) and in
 /// `PostUpdate` (`TimestepMode::Fixed`): the same rapier steps with the same flight model
-/// before each, so the same bits, for 5 s.
+/// before each, so the same bits, for 600 steps (5 s). (`FixedUpdate` runs no tick in the first
+/// frame, whose clock has not advanced, so it is one frame behind.)
 #[test]
 fn fixed_and_frame_schedules_fly_the_same_bits() {
     let mut post = app(Sched::PostUpdate);
     let mut fixed = app(Sched::Fixed);
     let a = spawn_trimmed(&mut post, "trainer", START, 30.0, 0.0);
     let b = spawn_trimmed(&mut fixed, "trainer", START, 30.0, 0.0);
-    for _ in 0..600 {
-        post.update();
-        fixed.update();
+    for app in [&mut post, &mut fixed] {
+        while app.world().resource::<pfc_bevy::FlightClock>().steps < 600 {
+            app.update();
+        }
     }
     assert_eq!(body(&mut post, a), body(&mut fixed, b));
     assert_eq!(signals(&post, a), signals(&fixed, b));
@@ -148,8 +150,9 @@ fn signals_are_updated_every_step() {
     let e = spawn_trimmed(&mut app, "trainer", START, 0.0, 0.0);
     // Pitch up so that the altitude changes every step.
     set_controls(&mut app, e, |c| c.pitch = 0.5);
+    app.update(); // the first step (before it, bevy_rapier has no context yet)
     let mut last = Real::NAN;
-    for k in 0..240 {
+    for k in 1..240 {
         let (before, _, _) = body(&mut app, e);
         app.update();
         let s = signals(&app, e);
