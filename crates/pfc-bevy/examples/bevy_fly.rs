@@ -137,7 +137,11 @@ fn setup(
     // The ground: the World's slab (top at y = 0), and the runway drawn on it from the threshold
     // at the origin toward −Z.
     commands.spawn((
-        Collider::cuboid(GROUND_HALF_EXTENT_M, GROUND_HALF_THICKNESS_M, GROUND_HALF_EXTENT_M),
+        Collider::cuboid(
+            GROUND_HALF_EXTENT_M,
+            GROUND_HALF_THICKNESS_M,
+            GROUND_HALF_EXTENT_M,
+        ),
         Friction::coefficient(GROUND_FRICTION),
         Transform::from_xyz(0.0, -GROUND_HALF_THICKNESS_M, 0.0),
     ));
@@ -200,7 +204,12 @@ fn setup(
             // Bevy's capsule runs along Y, rapier's capsule_z along Z.
             t.rotation = Quat::from_rotation_x(std::f32::consts::FRAC_PI_2);
         }
-        commands.spawn((Mesh3d(mesh), MeshMaterial3d(trim.clone()), t, ChildOf(plane)));
+        commands.spawn((
+            Mesh3d(mesh),
+            MeshMaterial3d(trim.clone()),
+            t,
+            ChildOf(plane),
+        ));
     }
     commands.spawn((
         Camera3d::default(),
@@ -246,10 +255,13 @@ fn panel_mesh(def: &Definition) -> Mesh {
             indices.extend(quad.map(|i| base + i));
         }
     }
-    Mesh::new(PrimitiveTopology::TriangleList, RenderAssetUsages::default())
-        .with_inserted_attribute(Mesh::ATTRIBUTE_POSITION, positions)
-        .with_inserted_attribute(Mesh::ATTRIBUTE_NORMAL, normals)
-        .with_inserted_indices(Indices::U32(indices))
+    Mesh::new(
+        PrimitiveTopology::TriangleList,
+        RenderAssetUsages::default(),
+    )
+    .with_inserted_attribute(Mesh::ATTRIBUTE_POSITION, positions)
+    .with_inserted_attribute(Mesh::ATTRIBUTE_NORMAL, normals)
+    .with_inserted_indices(Indices::U32(indices))
 }
 
 /// Keyboard and gamepad into the aircraft's FlightControls.
@@ -259,9 +271,8 @@ fn controls(
     time: Res<Time>,
     mut planes: Query<&mut FlightControls, With<Aircraft>>,
 ) {
-    let axis = |neg: KeyCode, pos: KeyCode| {
-        (keys.pressed(pos) as i32 - keys.pressed(neg) as i32) as f32
-    };
+    let axis =
+        |neg: KeyCode, pos: KeyCode| (keys.pressed(pos) as i32 - keys.pressed(neg) as i32) as f32;
     let dt = time.delta_secs();
     for mut c in &mut planes {
         let c = &mut c.0.controls;
@@ -270,7 +281,8 @@ fn controls(
         c.yaw = axis(KeyCode::KeyA, KeyCode::KeyD);
         let mut throttle = axis(KeyCode::KeyS, KeyCode::KeyW);
         let mut brake = keys.pressed(KeyCode::KeyB) as i32 as f32;
-        let mut flaps = keys.just_pressed(KeyCode::KeyF) as i32 - keys.just_pressed(KeyCode::KeyR) as i32;
+        let mut flaps =
+            keys.just_pressed(KeyCode::KeyF) as i32 - keys.just_pressed(KeyCode::KeyR) as i32;
         for g in &gamepads {
             let stick = g.left_stick();
             if stick.length() > 0.1 {
@@ -352,7 +364,11 @@ fn hud(
         s.rpm * 100.0,
         c.throttle * 100.0,
         c.flaps * 100.0,
-        if wind.0 { "5 m/s from the west" } else { "calm" },
+        if wind.0 {
+            "5 m/s from the west"
+        } else {
+            "calm"
+        },
     );
 }
 

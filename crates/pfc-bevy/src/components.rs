@@ -30,6 +30,8 @@ pub struct Aircraft {
     pub(crate) collider_entities: Vec<Entity>,
     pub(crate) collider_handles: Vec<ColliderHandle>,
     pub(crate) flight: Option<FlightBody>,
+    /// Within [`crate::NEAR_SCENE_AGL_M`] of the ground at the last step's start.
+    pub(crate) near: bool,
 }
 
 impl Aircraft {
@@ -42,6 +44,7 @@ impl Aircraft {
             collider_entities: Vec::new(),
             collider_handles: Vec::new(),
             flight: None,
+            near: true,
         }
     }
 

@@ -85,9 +85,9 @@ use bevy::prelude::*;
 use bevy_rapier3d::prelude::PhysicsSet;
 
 pub use asset::{AircraftAsset, AircraftFromAsset, AircraftLoadFailed, AircraftLoader};
+pub use components::{Aircraft, FlightControls, FlightSignals, Weather};
 #[cfg(feature = "debug-gizmos")]
 pub use debug::{DebugDraw, PfcDebugPlugin};
-pub use components::{Aircraft, FlightControls, FlightSignals, Weather};
 pub use events::{Crash, Touchdown};
 pub use spawn::{spawn_aircraft, spawn_trimmed, trimmed_spawn};
 pub use step::{FlightClock, NEAR_SCENE_AGL_M};

@@ -25,13 +25,13 @@ use bevy_rapier3d::plugin::context::{
 };
 use bevy_rapier3d::prelude::*;
 use bevy_rapier3d::rapier::prelude::{
-    ColliderSet, NarrowPhase, Ray, RigidBodyHandle, RigidBodySet, Vector,
+    ColliderHandle, ColliderSet, NarrowPhase, Ray, RigidBodyHandle, RigidBodySet, Vector,
 };
 use pfc_core::math::{Real, Vec3 as CoreVec3, is_finite_vec};
 use pfc_core::model::Environment;
 use pfc_rapier::agl::{agl_filter, height_above_ground};
 use pfc_rapier::scene::{CONTACT_SOLVER_ITERATIONS, FLIGHT_SOLVER_ITERATIONS};
-use pfc_rapier::world::MAX_AGL_M;
+use pfc_rapier::world::{AGL_BRUTE_FORCE_MAX_COLLIDERS, MAX_AGL_M};
 use pfc_rapier::{FlightBody, convert};
 
 use crate::components::{Aircraft, FlightControls, FlightSignals, Weather};
@@ -53,6 +53,8 @@ pub struct FlightClock {
     /// The step of the current schedule run, s (`None` when bevy_rapier does not step).
     pub(crate) current_dt: Option<Real>,
     pub(crate) warned: bool,
+    /// The context's own `max_ccd_substeps`, while the plugin has set it to 0.
+    pub(crate) ccd_substeps: Option<usize>,
 }
 
 /// Lift rapier's speed cap and plan one solver substep on every new rapier context.
@@ -103,6 +105,7 @@ pub fn apply_flight_models(
     mut clock: ResMut<FlightClock>,
     mode: Res<TimestepMode>,
     time: Res<Time>,
+    mut scene_list: Local<Vec<ColliderHandle>>,
 ) {
     clock.current_dt = None;
     let dt = match step_dt(&mode, &time) {
@@ -116,18 +119,37 @@ pub fn apply_flight_models(
             return;
         }
     };
-    let Ok((sim, mut set, colliders, config)) = contexts.single_mut() else {
+    let Ok((mut sim, mut set, colliders, config)) = contexts.single_mut() else {
         return;
     };
     if !config.physics_pipeline_active {
         return;
     }
     clock.current_dt = Some(dt);
-    // rapier's broad phase learns of colliders during a step: before the first one, and when
-    // colliders were added since the last, the rays test the colliders one by one.
-    let broad_phase_current = clock.steps > 0 && new_colliders.is_empty();
     let set = &mut *set;
+    let sim = &mut *sim;
     let scene = &colliders.colliders;
+    // What the AGL and wheel rays test, as pfc_rapier::World chooses: a short list of the scene's
+    // colliders (everything but aircraft) one by one; for a bigger scene, bevy_rapier's query
+    // pipeline, once its broad phase knows every collider (it learns of new ones during a step).
+    let filter = agl_filter(None);
+    scene_list.clear();
+    scene_list.extend(
+        scene
+            .iter_enabled()
+            .filter(|(h, c)| filter.test(&set.bodies, *h, c))
+            .map(|(h, _)| h)
+            .take(AGL_BRUTE_FORCE_MAX_COLLIDERS + 1),
+    );
+    let rays = if scene_list.len() <= AGL_BRUTE_FORCE_MAX_COLLIDERS {
+        Rays::List(&scene_list)
+    } else if clock.steps > 0 && new_colliders.is_empty() {
+        Rays::QueryPipeline
+    } else {
+        Rays::EveryCollider
+    };
+    let mut flown = 0;
+    let mut any_near = false;
     for (entity, mut a, controls) in &mut aircraft {
         let Some(&handle) = set.entity2body().get(&entity) else {
             continue;
@@ -145,39 +167,53 @@ pub fn apply_flight_models(
             continue;
         };
         let here = convert::to_core_vec(body.translation());
-        let agl = if broad_phase_current {
-            cast_down(
+        let agl = match rays {
+            Rays::List(list) => cast_down_among(scene, list, here),
+            Rays::QueryPipeline => cast_down(
                 &sim.broad_phase,
                 &sim.narrow_phase,
                 bodies,
                 scene,
                 handle,
                 here,
-            )
-        } else {
-            height_above_ground(bodies, scene, Some(handle), here)
+            ),
+            Rays::EveryCollider => height_above_ground(bodies, scene, Some(handle), here),
         };
         let mut env = Environment {
             weather: &mut *weather.0,
             agl,
         };
         flight.apply(bodies, &mut env, dt);
-        if broad_phase_current {
-            let (bp, np) = (&sim.broad_phase, &sim.narrow_phase);
-            flight.apply_gear_with(bodies, scene, dt, |bodies, ray, max| {
-                bp.as_query_pipeline(
-                    np.query_dispatcher(),
-                    bodies,
-                    scene,
-                    agl_filter(Some(handle)),
-                )
-                .cast_ray_and_get_normal(ray, max, true)
-            });
-        } else {
-            flight.apply_gear(bodies, scene, dt);
+        match rays {
+            Rays::List(list) => flight.apply_gear_with(bodies, scene, dt, |_, ray, max| {
+                list.iter()
+                    .filter_map(|h| {
+                        let c = &scene[*h];
+                        c.shape()
+                            .cast_ray_and_get_normal(c.position(), ray, max, true)
+                            .map(|hit| (*h, hit))
+                    })
+                    .min_by(|a, b| a.1.time_of_impact.total_cmp(&b.1.time_of_impact))
+            }),
+            Rays::QueryPipeline => {
+                let (bp, np) = (&sim.broad_phase, &sim.narrow_phase);
+                flight.apply_gear_with(bodies, scene, dt, |bodies, ray, max| {
+                    bp.as_query_pipeline(
+                        np.query_dispatcher(),
+                        bodies,
+                        scene,
+                        agl_filter(Some(handle)),
+                    )
+                    .cast_ray_and_get_normal(ray, max, true)
+                });
+            }
+            Rays::EveryCollider => flight.apply_gear(bodies, scene, dt),
         }
+        flown += 1;
+        a.near = agl < NEAR_SCENE_AGL_M;
+        any_near |= a.near;
         if let Some(body) = bodies.get_mut(handle) {
-            let extra = if agl < NEAR_SCENE_AGL_M {
+            let extra = if a.near {
                 CONTACT_SOLVER_ITERATIONS - FLIGHT_SOLVER_ITERATIONS
             } else {
                 0
@@ -186,6 +222,18 @@ pub fn apply_flight_models(
                 body.set_additional_solver_iterations(extra);
             }
         }
+    }
+    // rapier's CCD pass only clamps a body that would hit something within the step: in a scene
+    // of nothing but aircraft, none near the ground, it is skipped (as pfc_rapier::World does);
+    // the context's own setting comes back as soon as one is near or another body exists.
+    let p = &mut sim.integration_parameters;
+    if !any_near && flown > 0 && set.bodies.len() == flown {
+        if clock.ccd_substeps.is_none() {
+            clock.ccd_substeps = Some(p.max_ccd_substeps);
+            p.max_ccd_substeps = 0;
+        }
+    } else if let Some(n) = clock.ccd_substeps.take() {
+        p.max_ccd_substeps = n;
     }
 }
 
@@ -217,6 +265,30 @@ fn start_flight(
         .filter_map(|e| colliders.entity2collider().get(e).copied())
         .collect();
     a.flight = Some(flight);
+}
+
+/// How the rays of a step find the scene.
+#[derive(Clone, Copy)]
+enum Rays<'a> {
+    /// These colliders, one by one (a scene of at most [`AGL_BRUTE_FORCE_MAX_COLLIDERS`]).
+    List(&'a [ColliderHandle]),
+    /// bevy_rapier's query pipeline (its broad phase is current).
+    QueryPipeline,
+    /// Every collider one by one, aircraft filtered out (a big scene before its broad phase knows
+    /// every collider).
+    EveryCollider,
+}
+
+/// The AGL ray from `from` against each of `list`, m, up to [`MAX_AGL_M`].
+fn cast_down_among(colliders: &ColliderSet, list: &[ColliderHandle], from: CoreVec3) -> Real {
+    if !is_finite_vec(&from) {
+        return MAX_AGL_M;
+    }
+    let ray = Ray::new(convert::to_rapier_vec(from), Vector::new(0.0, -1.0, 0.0));
+    list.iter()
+        .filter_map(|h| colliders.get(*h))
+        .filter_map(|c| c.shape().cast_ray(c.position(), &ray, MAX_AGL_M, true))
+        .fold(MAX_AGL_M, Real::min)
 }
 
 /// The AGL ray through bevy_rapier's query pipeline, m, up to [`MAX_AGL_M`].
@@ -268,6 +340,12 @@ pub fn observe_contacts(
         let Some(flight) = a.flight.as_mut() else {
             continue;
         };
+        // Airborne, far from the ground, no wheel on it: nothing could have touched in this step
+        // (pfc_rapier::World skips these too). The signals are still the step's.
+        if !a.near && flight.contacts().airborne() && !flight.gear().iter().any(|w| w.contact) {
+            signals.0.clone_from(flight.signals());
+            continue;
+        }
         let before = (flight.contacts().touchdown, flight.contacts().crash);
         flight.observe_contacts(
             &colliders.colliders,

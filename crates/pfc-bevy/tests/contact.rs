@@ -48,10 +48,16 @@ fn a_drop_on_the_gear_is_one_touchdown() {
     let spawn = Spawn::new(AircraftPose::at(Vec3::new(0.0, h + DROP_M, 0.0)));
     let (touchdowns, crashes, reference) = drop(&spawn, 240);
     assert_eq!(touchdowns.len(), 1, "{touchdowns:?}");
-    assert!(crashes.is_empty() && reference.crash.is_none(), "{crashes:?}");
+    assert!(
+        crashes.is_empty() && reference.crash.is_none(),
+        "{crashes:?}"
+    );
     let t = touchdowns[0].touchdown;
     let free_fall = 9.81 * t.time_s as Real;
-    assert!(rel(t.sink_rate_ms, free_fall) < 0.01, "{t:?}, g·t = {free_fall}");
+    assert!(
+        rel(t.sink_rate_ms, free_fall) < 0.01,
+        "{t:?}, g·t = {free_fall}"
+    );
     // It touched within the drop: before the 0.1 m of free fall took √(2·0.1/g) = 0.143 s.
     assert!(t.time_s < (2.0 * f64::from(DROP_M) / 9.81).sqrt(), "{t:?}");
     let r = reference.touchdown.unwrap();
