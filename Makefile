@@ -195,8 +195,11 @@ bevy-checks:
 	cd $(BEVY_DIR) && RUSTDOCFLAGS="-D warnings" $(BEVY_CARGO) doc $(BEVY_FLAGS) --no-deps
 
 ## bench-bevy: the plugin against pfc-rapier's World at 256 aircraft (numbers in docs/benchmarks.md).
+## BEVY_BENCH_PROFILE=dev (the default) reuses test-bevy's build, as the recorded numbers did;
+## BEVY_BENCH_PROFILE=bench builds Bevy once more in release.
+BEVY_BENCH_PROFILE ?= dev
 bench-bevy:
-	cd $(BEVY_DIR) && $(BEVY_CARGO) bench $(BEVY_FLAGS) --bench plugin_bench -- --warm-up-time 1 --measurement-time 5
+	cd $(BEVY_DIR) && $(BEVY_CARGO) bench $(BEVY_FLAGS) --profile $(BEVY_BENCH_PROFILE) --bench plugin_bench -- --warm-up-time 1 --measurement-time 5
 
 clean:
 	$(CARGO) clean
