@@ -45,9 +45,10 @@
 //! (simulation time), [`Touchdown`] and [`Crash`] (from `pfc_core::contact`), and
 //! [`AircraftLoadFailed`] for a definition file that did not load.
 //!
-//! Definitions: [`Aircraft::new`] takes any validated `pfc_core::aircraft::Aircraft`
-//! (`pfc_rapier::presets::load("trainer")`, or `AircraftDef::validate`); an
-//! [`AircraftFromAsset`] entity waits for a `.aircraft.toml` asset ([`asset`]).
+//! Definitions: [`spawn_preset`] takes a preset name, [`spawn_definition`] an `AircraftDef`
+//! (validated first; an error names the field), [`spawn_aircraft`] any validated
+//! `pfc_core::aircraft::Aircraft`; an [`AircraftFromAsset`] entity waits for a
+//! `.aircraft.toml` asset ([`asset`]).
 //!
 //! ## Scope and limits
 //!
@@ -89,7 +90,7 @@ pub use components::{Aircraft, FlightControls, FlightSignals, Weather};
 #[cfg(feature = "debug-gizmos")]
 pub use debug::{DebugDraw, PfcDebugPlugin};
 pub use events::{Crash, Touchdown};
-pub use spawn::{spawn_aircraft, spawn_trimmed, trimmed_spawn};
+pub use spawn::{spawn_aircraft, spawn_definition, spawn_preset, spawn_trimmed, trimmed_spawn};
 pub use step::{FlightClock, NEAR_SCENE_AGL_M};
 
 /// The flight model for every [`Aircraft`] entity, in bevy_rapier's schedule (see the crate

@@ -17,7 +17,7 @@ use std::sync::Arc;
 
 use bevy::prelude::*;
 use bevy_rapier3d::prelude::*;
-use pfc_core::aircraft::{Aircraft as Definition, ColliderKind};
+use pfc_core::aircraft::{Aircraft as Definition, AircraftDef, ColliderKind};
 use pfc_core::math::{Real, Vec3 as CoreVec3};
 use pfc_rapier::world::AIRCRAFT_GROUPS;
 use pfc_rapier::{Error, Spawn, Trim, scene, trim};
@@ -37,6 +37,30 @@ pub fn spawn_aircraft(
     let entity = commands.spawn_empty().id();
     insert_aircraft(commands, entity, definition, spawn);
     entity
+}
+
+/// Spawn the preset `name` (`trainer`, `glider`, `twin`) where `spawn` starts it; an unknown
+/// name is an error listing the valid ones.
+pub fn spawn_preset(commands: &mut Commands, name: &str, spawn: &Spawn) -> Result<Entity, Error> {
+    Ok(spawn_aircraft(
+        commands,
+        pfc_rapier::presets::load(name)?,
+        spawn,
+    ))
+}
+
+/// Spawn an aircraft from a definition written in code, validated first: an invalid one is an
+/// error naming the field (`surfaces[0].chord: must be > 0, got -1`), and nothing is spawned.
+pub fn spawn_definition(
+    commands: &mut Commands,
+    def: &AircraftDef,
+    spawn: &Spawn,
+) -> Result<Entity, Error> {
+    let aircraft = def.validate().map_err(|error| Error::Definition {
+        source: format!("AircraftDef `{}`", def.name),
+        error,
+    })?;
+    Ok(spawn_aircraft(commands, aircraft, spawn))
 }
 
 /// Spawn `definition` trimmed for steady level flight at `airspeed_ms` (m/s, calm air) at
@@ -134,7 +158,7 @@ pub(crate) fn insert_aircraft(
             .id();
         children.push(child);
     }
-    let mut aircraft = Aircraft::new(definition, spawn.clone());
+    let mut aircraft = Aircraft::new(definition, *spawn);
     aircraft.collider_entities = children.clone();
     commands.entity(entity).insert((
         aircraft,

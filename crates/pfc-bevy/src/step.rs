@@ -246,7 +246,7 @@ fn start_flight(
     set: &mut RapierRigidBodySet,
     colliders: &RapierContextColliders,
 ) {
-    let spawn = a.spawn().clone();
+    let spawn = *a.spawn();
     let mut flight = FlightBody::with_gust_seed(
         handle,
         a.definition().clone(),

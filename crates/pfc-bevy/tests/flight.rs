@@ -241,3 +241,56 @@ fn two_hundred_fifty_six_aircraft_in_one_app() {
         );
     }
 }
+
+/// A 5 m/s westerly as the `Weather` resource and as the World's weather, on the same start
+/// (trimmed against calm air, so the wind arrives as a crosswind gust): the App's track matches
+/// the World's within 1 % after 5 s, and differs from the calm flight's by more than 1 m.
+#[test]
+fn the_weather_resource_blows_the_aircraft_as_the_worlds_weather() {
+    use pfc_core::wind::ConstantWind;
+    let wind = Vec3::new(5.0, 0.0, 0.0);
+    let def = pfc_rapier::presets::trainer();
+    let (spawn, _) = pfc_bevy::trimmed_spawn(&def, START, 0.0, AIRSPEED_MS).unwrap();
+    let fly = |wind: Vec3| {
+        let mut w = pfc_rapier::World::default();
+        let id = w.spawn(def.clone(), &spawn.gust_seed(0.0));
+        w.set_weather(Box::new(ConstantWind(wind)));
+        let mut app = app(Sched::PostUpdate);
+        app.insert_resource(pfc_bevy::Weather::new(ConstantWind(wind)));
+        let e = spawn_trimmed(&mut app, "trainer", START, 0.0, 0.0);
+        for _ in 0..600 {
+            w.step();
+            app.update();
+        }
+        (body(&mut app, e).0, w.body_state(id).unwrap().position)
+    };
+    let (p, r) = fly(wind);
+    let (calm, _) = fly(Vec3::zeros());
+    assert!((p - calm).norm() > 1.0, "{p:?} vs calm {calm:?}");
+    assert!((p - r).norm() < 0.01 * (r - START).norm(), "{p:?} vs {r:?}");
+    println!("wind: App {p:?}, World {r:?}, calm {calm:?}");
+}
+
+/// A preset by name, an unknown name (the error lists the valid ones), and an `AircraftDef`
+/// with a broken field (the error names it, and nothing is spawned).
+#[test]
+fn presets_and_definitions_by_name_and_with_errors() {
+    let mut app = app(Sched::PostUpdate);
+    let spawn = pfc_rapier::Spawn::new(pfc_rapier::AircraftPose::at(START));
+    let world = app.world_mut();
+    let mut commands = world.commands();
+    let glider = pfc_bevy::spawn_preset(&mut commands, "glider", &spawn).unwrap();
+    let unknown = pfc_bevy::spawn_preset(&mut commands, "zeppelin", &spawn).unwrap_err();
+    let mut def = pfc_rapier::presets::load_def("trainer").unwrap();
+    def.surfaces[0].chord = -1.0;
+    let broken = pfc_bevy::spawn_definition(&mut commands, &def, &spawn).unwrap_err();
+    world.flush();
+    assert!(
+        unknown.to_string().contains("trainer, glider, twin"),
+        "{unknown}"
+    );
+    assert!(broken.to_string().contains("surfaces[0].chord"), "{broken}");
+    app.update();
+    assert!(flying(&app, glider));
+    assert_eq!(body_count(&mut app), 1);
+}
