@@ -177,7 +177,9 @@ fuzz-smoke: fuzz-install
 ## (like fuzz/). bevy 0.20 declares rust-version 1.97.1, newer than this machine's stable
 ## toolchain, so until stable Rust 1.97.1 is the machine's toolchain it builds on nightly with
 ## --ignore-rust-version, in its own target dir (target/bevy). Where no nightly toolchain exists it
-## says so and skips. fmt, clippy -D warnings, the headless tests, the docs.
+## says so and skips. fmt, clippy -D warnings, the headless tests, the docs, the README's quick
+## start (examples/quick_start.rs), and the bevy_fly example checked (clippy, no render build) with
+## the `render` feature, which also checks PfcDebugPlugin (`debug-gizmos`).
 BEVY_DIR := crates/pfc-bevy
 BEVY_CARGO := $(CARGO) +nightly
 BEVY_FLAGS := --ignore-rust-version --target-dir $(CURDIR)/target/bevy
@@ -193,6 +195,8 @@ bevy-checks:
 	cd $(BEVY_DIR) && $(BEVY_CARGO) clippy $(BEVY_FLAGS) --all-targets -- -D warnings
 	cd $(BEVY_DIR) && $(BEVY_CARGO) test $(BEVY_FLAGS)
 	cd $(BEVY_DIR) && RUSTDOCFLAGS="-D warnings" $(BEVY_CARGO) doc $(BEVY_FLAGS) --no-deps
+	cd $(BEVY_DIR) && $(BEVY_CARGO) run $(BEVY_FLAGS) --example quick_start
+	cd $(BEVY_DIR) && $(BEVY_CARGO) clippy $(BEVY_FLAGS) --example bevy_fly --features render -- -D warnings
 
 ## bench-bevy: the plugin against pfc-rapier's World at 256 aircraft (numbers in docs/benchmarks.md).
 ## BEVY_BENCH_PROFILE=dev (the default) reuses test-bevy's build, as the recorded numbers did;

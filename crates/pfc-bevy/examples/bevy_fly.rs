@@ -1,7 +1,8 @@
 //! bevy_fly: the trainer on a runway, flown with the keyboard or a gamepad.
 //!
 //! `cargo +nightly run --example bevy_fly --features render --release --ignore-rust-version`
-//! (in crates/pfc-bevy). Another aircraft: `-- --aircraft path/to/plane.aircraft.toml` or a
+//! (in crates/pfc-bevy); add the `gamepad` feature for gamepads (it needs the system's libudev,
+//! Debian's `libudev-dev`). Another aircraft: `-- --aircraft path/to/plane.aircraft.toml` or a
 //! preset name (`glider`, `twin`). `-- --screenshot docs/bevy.png --seconds 4` saves one frame
 //! after 4 s of flight and exits (`make bevy-screenshot`).
 //!

@@ -58,6 +58,24 @@
 //!   ground rapier's contact substeps back; other dynamic bodies of your scene that stack or touch
 //!   want `AdditionalSolverIterations(3)`.
 //!
+//! ## Features
+//!
+//! | feature | default | what it adds |
+//! |---|---|---|
+//! | `debug-gizmos` | no | `PfcDebugPlugin`: pfc-rapier's debug lines (force arrows, panel outlines, axes, wind, flight path) as Bevy gizmos, toggled with F3 |
+//! | `render` | no | what the `bevy_fly` example needs: a window, PBR rendering, UI text, gamepads (`debug-gizmos` included) |
+//!
+//! Without features the plugin uses Bevy's app, ecs, transform and asset parts only (what
+//! bevy_rapier3d itself needs), so a headless server or a test builds no renderer.
+//!
+//! ## Examples
+//!
+//! - `quick_start`: the README's quick start, headless: 5 s of level flight, printed.
+//! - `bevy_fly` (`--features render`): a window with the runway and the trainer on it, a mesh
+//!   built from the aircraft's own panels (any TOML renders), a chase camera, keyboard and
+//!   gamepad controls, a HUD (airspeed, altitude, heading, RPM, throttle), wind and debug-line
+//!   toggles. Its doc comment lists the keys.
+//!
 //! ## Toolchain
 //!
 //! bevy 0.20 declares `rust-version = 1.97.1`. Until stable Rust 1.97.1 is the machine's

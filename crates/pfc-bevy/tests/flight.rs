@@ -88,6 +88,27 @@ fn fixed_and_frame_schedules_fly_the_same_bits() {
     assert!((p - expect).norm() < 1.0, "{p:?}");
 }
 
+/// `TimestepMode::Variable` with frames of dt (a manual clock): the step is the frame's time,
+/// the same dt to within its rounding to whole nanoseconds (8 333 333 ns for 1/120 s), so 600
+/// steps fly the same track as `TimestepMode::Fixed` to 10⁻⁵ of the 250 m flown.
+#[test]
+fn variable_timestep_flies_as_fixed() {
+    let mut fixed = app(Sched::PostUpdate);
+    let mut variable = app(Sched::Variable);
+    let a = spawn_trimmed(&mut fixed, "trainer", START, 0.0, 0.0);
+    let b = spawn_trimmed(&mut variable, "trainer", START, 0.0, 0.0);
+    for app in [&mut fixed, &mut variable] {
+        while app.world().resource::<pfc_bevy::FlightClock>().steps < 600 {
+            app.update();
+        }
+    }
+    let ((p, v, _), (q, u, _)) = (body(&mut fixed, a), body(&mut variable, b));
+    assert!((p - q).norm() < 2.5e-3, "{p:?} vs {q:?}");
+    assert!((v - u).norm() < 1e-3, "{v:?} vs {u:?}");
+    let t = variable.world().resource::<pfc_bevy::FlightClock>().time_s;
+    assert!((t - 5.0).abs() < 1e-4, "{t}");
+}
+
 /// Control signs, each held 1 s from the trim at 500 m in the App and the World side by side:
 /// pitch +0.3 raises the nose, roll +0.3 banks right (positive bank), yaw +0.3 turns the nose
 /// right (heading grows), throttle 1 speeds the propeller up; each within 1 % of the World's

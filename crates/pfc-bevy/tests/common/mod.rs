@@ -30,6 +30,9 @@ pub enum Sched {
     PostUpdate,
     /// `FixedUpdate` with a fixed tick of `DT` and a manual clock of `DT` per frame.
     Fixed,
+    /// `PostUpdate` with `TimestepMode::Variable`: each frame steps the frame's time, here a
+    /// manual clock of `DT` per frame (the first frame's clock has not advanced: no step).
+    Variable,
 }
 
 /// A headless App in `sched`, with the World's flat ground (top at y = 0) as a fixed collider.
@@ -37,7 +40,7 @@ pub fn app(sched: Sched) -> App {
     let mut app = App::new();
     app.add_plugins(MinimalPlugins);
     match sched {
-        Sched::PostUpdate => {
+        Sched::PostUpdate | Sched::Variable => {
             app.add_plugins((
                 RapierPhysicsPlugin::<NoUserData>::default(),
                 PfcPlugin::default(),
@@ -53,10 +56,20 @@ pub fn app(sched: Sched) -> App {
             app.insert_resource(TimeUpdateStrategy::ManualDuration(tick));
         }
     }
-    app.insert_resource(TimestepMode::Fixed {
-        dt: DT,
-        substeps: 1,
-    });
+    if sched == Sched::Variable {
+        let frame = Duration::from_secs_f64(f64::from(DT));
+        app.insert_resource(TimeUpdateStrategy::ManualDuration(frame));
+        app.insert_resource(TimestepMode::Variable {
+            max_dt: 1.0 / 60.0,
+            time_scale: 1.0,
+            substeps: 1,
+        });
+    } else {
+        app.insert_resource(TimestepMode::Fixed {
+            dt: DT,
+            substeps: 1,
+        });
+    }
     add_ground(&mut app);
     app
 }
