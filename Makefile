@@ -13,7 +13,7 @@ PY_TARGET := $(CURDIR)/target/py
 export CARGO_TERM_COLOR := never
 
 .PHONY: demo test lint check-imports fmt-check clippy doc test-rust test-determinism test-nostd test-python \
-	venv install-cli install-dev bench bench-python pictures validate soak fuzz fuzz-smoke fuzz-install test-fuzz test-bevy bevy-checks bench-bevy clean
+	venv install-cli install-dev bench bench-python pictures validate soak fuzz fuzz-smoke fuzz-install test-fuzz test-bevy bevy-checks bench-bevy bevy-screenshot clean
 
 ## demo: set everything up and fly the default aircraft (the trainer): takeoff, climb, 180° turn.
 demo: install-cli
@@ -204,6 +204,17 @@ bevy-checks:
 BEVY_BENCH_PROFILE ?= dev
 bench-bevy:
 	cd $(BEVY_DIR) && $(BEVY_CARGO) bench $(BEVY_FLAGS) --profile $(BEVY_BENCH_PROFILE) --bench plugin_bench -- --warm-up-time 1 --measurement-time 5
+
+## bevy-screenshot: docs/bevy.png, a frame of the bevy_fly example (the trainer rolling at full
+## throttle after BEVY_SHOT_SECONDS) under Xvfb with Mesa's software Vulkan (Debian's `xvfb` and
+## `mesa-vulkan-drivers`, installed here with apt-get when missing). The full render build; not
+## part of make test.
+BEVY_SHOT_SECONDS ?= 6
+bevy-screenshot:
+	command -v xvfb-run >/dev/null || (apt-get update && apt-get install -y xvfb mesa-vulkan-drivers)
+	cd $(BEVY_DIR) && $(BEVY_CARGO) build $(BEVY_FLAGS) --example bevy_fly --features render
+	xvfb-run -a -s "-screen 0 1280x720x24" env WGPU_BACKEND=vulkan \
+		$(CURDIR)/target/bevy/debug/examples/bevy_fly --screenshot $(CURDIR)/docs/bevy.png --seconds $(BEVY_SHOT_SECONDS)
 
 clean:
 	$(CARGO) clean
