@@ -177,6 +177,8 @@ fn setup(
     let def = options.definition.clone();
     let spawn = Spawn::on_runway(gear_height(&def));
     let plane = spawn_aircraft(&mut commands, def.clone(), &spawn);
+    // Visible, so that its mesh children are drawn.
+    commands.entity(plane).insert(Visibility::default());
     let skin = materials.add(StandardMaterial {
         base_color: Color::srgb(0.95, 0.95, 0.98),
         double_sided: true,
@@ -357,7 +359,7 @@ fn hud(
     let s = &s.0;
     let c = &c.0.controls;
     text.0 = format!(
-        "airspeed {:5.0} km/h\naltitude {:5.0} m (AGL {:.0} m)\nheading  {:5.0}°\nRPM      {:5.0} %\nthrottle {:5.0} %\nflaps    {:5.0} %\nwind {} (G)   debug lines (F3)",
+        "airspeed {:5.0} km/h\naltitude {:5.0} m (AGL {:.0} m)\nheading  {:5.0} deg\nRPM      {:5.0} %\nthrottle {:5.0} %\nflaps    {:5.0} %\nwind {} (G)   debug lines (F3)",
         s.airspeed_kmh,
         s.altitude_m,
         s.altitude_agl_m,
