@@ -179,7 +179,9 @@ fuzz-smoke: fuzz-install
 ## --ignore-rust-version, in its own target dir (target/bevy). Where no nightly toolchain exists it
 ## says so and skips. fmt, clippy -D warnings, the headless tests, the docs, the README's quick
 ## start (examples/quick_start.rs), and the bevy_fly example checked (clippy, no render build) with
-## the `render` feature, which also checks PfcDebugPlugin (`debug-gizmos`).
+## the `render` feature, which also checks PfcDebugPlugin (`debug-gizmos`). Measured on a cold
+## target/bevy with the shared 2 cores at load average 7-14: the test build 21 min (10.4 min of
+## CPU), clippy 1.5 min, the example's render stack checked 5 min (4.5 min of CPU); warm, 7 s.
 BEVY_DIR := crates/pfc-bevy
 BEVY_CARGO := $(CARGO) +nightly
 BEVY_FLAGS := --ignore-rust-version --target-dir $(CURDIR)/target/bevy
