@@ -13,14 +13,14 @@ PY_TARGET := $(CURDIR)/target/py
 export CARGO_TERM_COLOR := never
 
 .PHONY: demo test lint check-imports fmt-check clippy doc test-rust test-determinism test-nostd test-python \
-	venv install-cli install-dev bench bench-python pictures validate soak fuzz fuzz-smoke fuzz-install test-fuzz clean
+	venv install-cli install-dev bench bench-python pictures validate soak fuzz fuzz-smoke fuzz-install test-fuzz test-bevy bevy-checks bench-bevy bevy-screenshot clean
 
 ## demo: set everything up and fly the default aircraft (the trainer): takeoff, climb, 180° turn.
 demo: install-cli
 	$(VENV)/bin/pfc fly --plot flight.png --csv flight.csv
 
 ## test: every check, as CI runs it.
-test: lint test-rust test-determinism test-nostd test-fuzz test-python
+test: lint test-rust test-determinism test-nostd test-fuzz test-bevy test-python
 	@echo "make test: all checks passed"
 
 lint: check-imports fmt-check clippy doc
@@ -175,6 +175,51 @@ fuzz-smoke: fuzz-install
 		$(FUZZ) run $(FUZZ_BUILD_FLAGS) $$t "$$tmp/$$t" fuzz/regressions/$$t -- \
 			$(FUZZ_RUN_FLAGS) -max_total_time=$(FUZZ_SMOKE_SECONDS); \
 	done
+
+## test-bevy (in make test): crates/pfc-bevy, the Bevy plugin on bevy_rapier3d, its own workspace
+## (like fuzz/). bevy 0.20 declares rust-version 1.97.1, newer than this machine's stable
+## toolchain, so until stable Rust 1.97.1 is the machine's toolchain it builds on nightly with
+## --ignore-rust-version, in its own target dir (target/bevy). Where no nightly toolchain exists it
+## says so and skips. fmt, clippy -D warnings, the headless tests, the docs, the README's quick
+## start (examples/quick_start.rs), and the bevy_fly example checked (clippy, no render build) with
+## the `render` feature, which also checks PfcDebugPlugin (`debug-gizmos`). Measured on a cold
+## target/bevy with the shared 2 cores at load average 7-14: the test build 21 min (10.4 min of
+## CPU), clippy 1.5 min, the example's render stack checked 5 min (4.5 min of CPU); warm, 7 s.
+BEVY_DIR := crates/pfc-bevy
+BEVY_CARGO := $(CARGO) +nightly
+BEVY_FLAGS := --ignore-rust-version --target-dir $(CURDIR)/target/bevy
+test-bevy:
+	@if rustup toolchain list 2>/dev/null | grep -q '^nightly'; then \
+		$(MAKE) --no-print-directory bevy-checks; \
+	else \
+		echo "test-bevy: no nightly toolchain (bevy 0.20 needs rust 1.97.1), so crates/pfc-bevy is not built"; \
+	fi
+
+bevy-checks:
+	cd $(BEVY_DIR) && $(BEVY_CARGO) fmt -- --check
+	cd $(BEVY_DIR) && $(BEVY_CARGO) clippy $(BEVY_FLAGS) --all-targets -- -D warnings
+	cd $(BEVY_DIR) && $(BEVY_CARGO) test $(BEVY_FLAGS)
+	cd $(BEVY_DIR) && RUSTDOCFLAGS="-D warnings" $(BEVY_CARGO) doc $(BEVY_FLAGS) --no-deps
+	cd $(BEVY_DIR) && $(BEVY_CARGO) run $(BEVY_FLAGS) --example quick_start
+	cd $(BEVY_DIR) && $(BEVY_CARGO) clippy $(BEVY_FLAGS) --example bevy_fly --features render -- -D warnings
+
+## bench-bevy: the plugin against pfc-rapier's World at 256 aircraft (numbers in docs/benchmarks.md).
+## BEVY_BENCH_PROFILE=dev (the default) reuses test-bevy's build, as the recorded numbers did;
+## BEVY_BENCH_PROFILE=bench builds Bevy once more in release.
+BEVY_BENCH_PROFILE ?= dev
+bench-bevy:
+	cd $(BEVY_DIR) && $(BEVY_CARGO) bench $(BEVY_FLAGS) --profile $(BEVY_BENCH_PROFILE) --bench plugin_bench -- --warm-up-time 1 --measurement-time 5
+
+## bevy-screenshot: docs/bevy.png, a frame of the bevy_fly example (the trainer rolling at full
+## throttle after BEVY_SHOT_SECONDS) under Xvfb with Mesa's software Vulkan (Debian's `xvfb` and
+## `mesa-vulkan-drivers`, installed here with apt-get when missing). The full render build; not
+## part of make test.
+BEVY_SHOT_SECONDS ?= 6
+bevy-screenshot:
+	command -v xvfb-run >/dev/null || (apt-get update && apt-get install -y xvfb mesa-vulkan-drivers)
+	cd $(BEVY_DIR) && $(BEVY_CARGO) build $(BEVY_FLAGS) --example bevy_fly --features render
+	xvfb-run -a -s "-screen 0 1280x720x24" env WGPU_BACKEND=vulkan \
+		$(CURDIR)/target/bevy/debug/examples/bevy_fly --screenshot $(CURDIR)/docs/bevy.png --seconds $(BEVY_SHOT_SECONDS)
 
 clean:
 	$(CARGO) clean
