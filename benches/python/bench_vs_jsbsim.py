@@ -313,9 +313,16 @@ def bench_pfc_single(pfc: Any, args: argparse.Namespace) -> dict[str, Any]:
         for _ in range(count):
             step()
 
+    # Each sample starts from the trim again: 5 x 20 000 steps in one go is 14 min of flight,
+    # long enough for the trimmed trainer's slow spiral mode to take it off the trim (and, past
+    # about 400 s, off the 40 km ground), which is not what is being timed.
+    def sample(run: Callable[[int], None]) -> float:
+        sim.trim(airspeed=PFC_AIRSPEED_MS, altitude=PFC_ALT_M)
+        run(args.warmup)
+        return n / timed(lambda: run(n))
+
     start = pfc_state(sim)
-    loop(args.warmup)
-    loop_samples = [n / timed(lambda: loop(n)) for _ in range(args.repeats)]
+    loop_samples = [sample(loop) for _ in range(args.repeats)]
     end = pfc_state(sim)
     loop_result = {
         "name": f"pfc {PFC_AIRCRAFT} sim.step() Python loop",
@@ -330,11 +337,12 @@ def bench_pfc_single(pfc: Any, args: argparse.Namespace) -> dict[str, Any]:
     # starts from the same state as (a).
     sim.trim(airspeed=PFC_AIRSPEED_MS, altitude=PFC_ALT_M)
     start = pfc_state(sim)
-    if args.warmup:
-        sim.step(n=args.warmup)
-    batch_samples = [
-        n / timed(lambda: sim.step(n=n)) for _ in range(args.repeats)
-    ]
+
+    def batch(count: int) -> None:
+        if count:
+            sim.step(n=count)
+
+    batch_samples = [sample(batch) for _ in range(args.repeats)]
     end = pfc_state(sim)
     batch_result = {
         "name": f"pfc {PFC_AIRCRAFT} sim.step(n={n}) one call",
