@@ -32,7 +32,7 @@ use pfc_core::model::Environment;
 use pfc_rapier::agl::{agl_filter, height_above_ground};
 use pfc_rapier::scene::{CONTACT_SOLVER_ITERATIONS, FLIGHT_SOLVER_ITERATIONS};
 use pfc_rapier::world::{AGL_BRUTE_FORCE_MAX_COLLIDERS, MAX_AGL_M};
-use pfc_rapier::{FlightBody, convert};
+use pfc_rapier::{FlightBody, ImpulseMode, convert};
 
 use crate::components::{Aircraft, FlightControls, FlightSignals, Weather};
 use crate::events::{Crash, Touchdown};
@@ -252,6 +252,11 @@ fn start_flight(
         a.definition().clone(),
         spawn.gust_seed.unwrap_or(0.0),
     );
+    // Summed impulses, as pfc-rapier's World flies by default: one linear and one angular
+    // impulse a tick instead of one per panel, engine and drag (the same physics to float
+    // rounding, fewer calls into rapier). `Aircraft::flight_mut` can switch an aircraft back to
+    // `ImpulseMode::PerPoint` once it flies.
+    flight.set_impulse_mode(ImpulseMode::Summed);
     flight.inputs = spawn.inputs;
     if let Some(rpm) = spawn.engine_rpm {
         flight.state_mut().set_engine_rpm(rpm);

@@ -29,7 +29,7 @@ fn trimmed_trainer_flies_level_for_a_minute_as_the_world_does() {
             rel(b.airspeed_kmh, r.airspeed_kmh),
             rel(b.pitch_deg, r.pitch_deg),
             (b.bank_deg - r.bank_deg).abs(),
-            (b.heading_deg - r.heading_deg).abs(),
+            heading_gap_deg(b.heading_deg, r.heading_deg),
         ];
         for (k, x) in d.iter().enumerate() {
             worst[k] = worst[k].max(*x);
@@ -63,6 +63,12 @@ fn trimmed_trainer_flies_level_for_a_minute_as_the_world_does() {
         r.altitude_agl_m
     );
     assert!(b.altitude_agl_m < MAX_AGL_M);
+}
+
+/// The angle between two headings, degrees: 359.99997° and 0° are 0.00003° apart, not 360°.
+fn heading_gap_deg(a: Real, b: Real) -> Real {
+    let d = (a - b).rem_euclid(360.0);
+    d.min(360.0 - d)
 }
 
 /// The same flight in `FixedUpdate` (a fixed tick of dt, a manual clock of dt a frame) and in
