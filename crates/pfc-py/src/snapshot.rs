@@ -123,45 +123,70 @@ impl Snapshot {
                 was.fingerprint, now.fingerprint
             ));
         }
-        if was.dt.to_bits() != now.dt.to_bits() {
-            return refuse(format!(
-                "this snapshot was taken with dt = {} s, this {kind} has dt = {} s",
-                was.dt, now.dt
-            ));
-        }
-        if was.ccd != now.ccd {
-            return refuse(format!(
-                "this snapshot was taken with ccd = {}, this {kind} has ccd = {}",
-                py_bool(was.ccd),
-                py_bool(now.ccd)
-            ));
-        }
-        if was.wind.map(f32::to_bits) != now.wind.map(f32::to_bits) {
-            return refuse(format!(
-                "this snapshot was taken with wind = {:?} m/s, this {kind} has wind = {:?} m/s",
-                was.wind, now.wind
-            ));
-        }
-        if was.first_index != now.first_index {
-            return refuse(format!(
-                "this snapshot was taken with first_index = {}, this {kind} has first_index = {}",
-                was.first_index, now.first_index
-            ));
-        }
-        if was.fleet_size != now.fleet_size {
-            let show = |s: Option<usize>| s.map_or("None".to_string(), |s| s.to_string());
-            return refuse(format!(
-                "this snapshot was taken with fleet_size = {}, this {kind} has fleet_size = {}",
-                show(was.fleet_size),
-                show(now.fleet_size)
-            ));
+        for (name, read) in ENVELOPE {
+            let (was, now) = (read(was), read(now));
+            if !was.same(&now) {
+                return refuse(format!(
+                    "this snapshot was taken with {name} = {was}, this {kind} has {name} = {now}"
+                ));
+            }
         }
         Ok(())
     }
 }
 
-fn py_bool(b: bool) -> &'static str {
-    if b { "True" } else { "False" }
+/// How `Snapshot::check` reads one envelope field from an owner.
+type ReadField = fn(&Owner) -> Value;
+
+/// The envelope `Snapshot::check` compares after the kind, origin, aircraft count and definitions,
+/// in this order: one row a field, its name as the Python argument spells it. A new envelope field
+/// is one row here.
+const ENVELOPE: [(&str, ReadField); 5] = [
+    ("dt", |o| Value::Seconds(o.dt)),
+    ("ccd", |o| Value::Bool(o.ccd)),
+    ("wind", |o| Value::MetresPerSecond(o.wind)),
+    ("first_index", |o| Value::Count(o.first_index)),
+    ("fleet_size", |o| Value::MaybeCount(o.fleet_size)),
+];
+
+/// An envelope field's value, as `Snapshot::check` compares it (floats bit for bit: a restored
+/// run is bit-identical only under bit-identical settings) and shows it (with its unit, in
+/// Python's spelling).
+enum Value {
+    Seconds(f32),
+    Bool(bool),
+    MetresPerSecond([f32; 3]),
+    Count(usize),
+    MaybeCount(Option<usize>),
+}
+
+impl Value {
+    /// Whether two values of one field are the same setting.
+    fn same(&self, other: &Value) -> bool {
+        match (self, other) {
+            (Value::Seconds(a), Value::Seconds(b)) => a.to_bits() == b.to_bits(),
+            (Value::Bool(a), Value::Bool(b)) => a == b,
+            (Value::MetresPerSecond(a), Value::MetresPerSecond(b)) => {
+                a.map(f32::to_bits) == b.map(f32::to_bits)
+            }
+            (Value::Count(a), Value::Count(b)) => a == b,
+            (Value::MaybeCount(a), Value::MaybeCount(b)) => a == b,
+            _ => false,
+        }
+    }
+}
+
+impl std::fmt::Display for Value {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Value::Seconds(s) => write!(f, "{s} s"),
+            Value::Bool(b) => f.write_str(if *b { "True" } else { "False" }),
+            Value::MetresPerSecond(v) => write!(f, "{v:?} m/s"),
+            Value::Count(n) => write!(f, "{n}"),
+            Value::MaybeCount(None) => f.write_str("None"),
+            Value::MaybeCount(Some(n)) => write!(f, "{n}"),
+        }
+    }
 }
 
 #[pymethods]
