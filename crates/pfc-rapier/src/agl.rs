@@ -72,25 +72,12 @@ pub(crate) fn cast_among<'a>(colliders: impl Iterator<Item = &'a Collider>, from
         .fold(MAX_AGL_M, Real::min)
 }
 
-/// The AGL ray from `from` through the broad phase (which must know every collider), m, or
-/// [`MAX_AGL_M`].
-pub(crate) fn cast_through(
-    broad_phase: &BroadPhaseBvh,
-    narrow_phase: &NarrowPhase,
-    bodies: &RigidBodySet,
-    colliders: &ColliderSet,
-    exclude: Option<RigidBodyHandle>,
-    from: Vec3,
-) -> Real {
+/// The AGL ray from `from` through `qp`, a query pipeline over a broad phase that knows every
+/// collider (filtered by [`agl_filter`]), m, or [`MAX_AGL_M`].
+pub(crate) fn cast_through(qp: &QueryPipeline<'_>, from: Vec3) -> Real {
     if !math::is_finite_vec(&from) {
         return MAX_AGL_M;
     }
-    let qp = broad_phase.as_query_pipeline(
-        narrow_phase.query_dispatcher(),
-        bodies,
-        colliders,
-        agl_filter(exclude),
-    );
     match qp.cast_ray(&down_ray(from), MAX_AGL_M, true) {
         Some((_, toi)) => toi,
         None => MAX_AGL_M,

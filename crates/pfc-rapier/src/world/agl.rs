@@ -14,16 +14,19 @@ impl World {
     pub fn height_above_ground(&self, point: Vec3) -> Real {
         let mut scene = Vec::new();
         scene_colliders(&self.bodies, &self.colliders, &mut scene);
-        cast_agl(
-            &self.broad_phase,
-            &self.narrow_phase,
-            &self.bodies,
-            &self.colliders,
-            &scene,
-            self.use_bvh(scene.len()),
-            None,
-            point,
-        )
+        self.scene_rays(&scene).agl(&self.bodies, None, point)
+    }
+
+    /// The scene rays over `scene` ([`scene_colliders`]), through the broad phase where
+    /// [`use_bvh`](Self::use_bvh) allows.
+    pub(super) fn scene_rays<'a>(&'a self, scene: &'a [ColliderHandle]) -> SceneRays<'a> {
+        SceneRays {
+            broad_phase: &self.broad_phase,
+            narrow_phase: &self.narrow_phase,
+            colliders: &self.colliders,
+            scene,
+            use_bvh: self.use_bvh(scene.len()),
+        }
     }
 
     /// Whether AGL rays may walk the broad phase: it knows every collider, and the scene is big.
@@ -61,69 +64,104 @@ pub(super) fn scene_colliders(
     moving
 }
 
-/// The AGL ray: straight down from `from`, up to [`MAX_AGL_M`](super::MAX_AGL_M), into the scene
-/// colliders only.
+/// Where the world's rays into the scene look: the scene colliders only, through the broad phase
+/// or one by one.
 ///
-/// `scene` lists the scene colliders ([`scene_colliders`]). With `use_bvh` the ray walks the broad
+/// `scene` lists the scene colliders ([`scene_colliders`]). With `use_bvh` a ray walks the broad
 /// phase; otherwise it tests the listed colliders one by one ([`crate::agl::height_above_ground`]'s
 /// way): that is the only correct way when colliders were added since the last rapier step (the
-/// broad phase does not know them yet), and the faster one for a small scene.
-#[allow(clippy::too_many_arguments)]
-pub(super) fn cast_agl(
-    broad_phase: &BroadPhaseBvh,
-    narrow_phase: &NarrowPhase,
-    bodies: &RigidBodySet,
-    colliders: &ColliderSet,
-    scene: &[ColliderHandle],
-    use_bvh: bool,
-    exclude: Option<RigidBodyHandle>,
-    from: Vec3,
-) -> Real {
-    if use_bvh {
-        return cast_through(broad_phase, narrow_phase, bodies, colliders, exclude, from);
-    }
-    cast_among(
-        scene
-            .iter()
-            .filter_map(|h| colliders.get(*h))
-            .filter(|c| exclude.is_none() || c.parent() != exclude),
-        from,
-    )
+/// broad phase does not know them yet), and the faster one for a small scene. Built by
+/// [`World::scene_rays`]; [`World::step`](super::World::step), which holds the aircraft slots
+/// mutably, builds it from the same fields.
+pub(super) struct SceneRays<'a> {
+    pub(super) broad_phase: &'a BroadPhaseBvh,
+    pub(super) narrow_phase: &'a NarrowPhase,
+    pub(super) colliders: &'a ColliderSet,
+    pub(super) scene: &'a [ColliderHandle],
+    pub(super) use_bvh: bool,
 }
 
-/// A ray into the scene colliders only, as [`cast_agl`] picks its way: the nearest hit within
-/// `max_toi` (solid) with its normal, and the collider it belongs to. The landing gear's strut rays
-/// ([`crate::gear`]).
-#[allow(clippy::too_many_arguments)]
-pub(super) fn cast_scene_ray(
-    broad_phase: &BroadPhaseBvh,
-    narrow_phase: &NarrowPhase,
-    bodies: &RigidBodySet,
-    colliders: &ColliderSet,
-    scene: &[ColliderHandle],
-    use_bvh: bool,
+/// What a scene ray is tested against: the one scene-or-broad-phase choice of [`SceneRays`].
+enum Candidates<'a> {
+    /// rapier's query pipeline over the broad phase, filtered by [`agl_filter`].
+    BroadPhase(QueryPipeline<'a>),
+    /// The listed scene colliders, in list order, less those of the excluded body.
+    Listed(Listed<'a>),
+}
+
+/// The listed scene colliders that still exist, less those of `exclude`.
+struct Listed<'a> {
+    handles: std::slice::Iter<'a, ColliderHandle>,
+    colliders: &'a ColliderSet,
     exclude: Option<RigidBodyHandle>,
-    ray: &Ray,
-    max_toi: Real,
-) -> Option<(ColliderHandle, RayIntersection)> {
-    if use_bvh {
-        return broad_phase
-            .as_query_pipeline(
-                narrow_phase.query_dispatcher(),
-                bodies,
-                colliders,
-                agl_filter(exclude),
-            )
-            .cast_ray_and_get_normal(ray, max_toi, true);
-    }
-    scene
-        .iter()
-        .filter_map(|h| Some((*h, colliders.get(*h)?)))
-        .filter(|(_, c)| exclude.is_none() || c.parent() != exclude)
-        .filter_map(|(h, c)| {
-            c.shape()
-                .cast_ray_and_get_normal(c.position(), ray, max_toi, true)
-                .map(|hit| (h, hit))
+}
+
+impl<'a> Iterator for Listed<'a> {
+    type Item = (ColliderHandle, &'a Collider);
+
+    fn next(&mut self) -> Option<Self::Item> {
+        self.handles.by_ref().find_map(|h| {
+            let c = self.colliders.get(*h)?;
+            (self.exclude.is_none() || c.parent() != self.exclude).then_some((*h, c))
         })
-        .min_by(|a, b| a.1.time_of_impact.total_cmp(&b.1.time_of_impact))
+    }
+}
+
+impl SceneRays<'_> {
+    /// The candidates of a ray that ignores `exclude`'s colliders.
+    fn candidates<'b>(
+        &'b self,
+        bodies: &'b RigidBodySet,
+        exclude: Option<RigidBodyHandle>,
+    ) -> Candidates<'b> {
+        if self.use_bvh {
+            return Candidates::BroadPhase(self.broad_phase.as_query_pipeline(
+                self.narrow_phase.query_dispatcher(),
+                bodies,
+                self.colliders,
+                agl_filter(exclude),
+            ));
+        }
+        Candidates::Listed(Listed {
+            handles: self.scene.iter(),
+            colliders: self.colliders,
+            exclude,
+        })
+    }
+
+    /// The AGL ray: straight down from `from`, up to [`MAX_AGL_M`](super::MAX_AGL_M), ignoring
+    /// `exclude`'s colliders.
+    pub(super) fn agl(
+        &self,
+        bodies: &RigidBodySet,
+        exclude: Option<RigidBodyHandle>,
+        from: Vec3,
+    ) -> Real {
+        match self.candidates(bodies, exclude) {
+            Candidates::BroadPhase(qp) => cast_through(&qp, from),
+            Candidates::Listed(listed) => cast_among(listed.map(|(_, c)| c), from),
+        }
+    }
+
+    /// Any ray: the nearest hit within `max_toi` (solid) with its normal, and the collider it
+    /// belongs to, ignoring `exclude`'s colliders. The landing gear's strut rays
+    /// ([`crate::gear`]).
+    pub(super) fn cast(
+        &self,
+        bodies: &RigidBodySet,
+        exclude: Option<RigidBodyHandle>,
+        ray: &Ray,
+        max_toi: Real,
+    ) -> Option<(ColliderHandle, RayIntersection)> {
+        match self.candidates(bodies, exclude) {
+            Candidates::BroadPhase(qp) => qp.cast_ray_and_get_normal(ray, max_toi, true),
+            Candidates::Listed(listed) => listed
+                .filter_map(|(h, c)| {
+                    c.shape()
+                        .cast_ray_and_get_normal(c.position(), ray, max_toi, true)
+                        .map(|hit| (h, hit))
+                })
+                .min_by(|a, b| a.1.time_of_impact.total_cmp(&b.1.time_of_impact)),
+        }
+    }
 }

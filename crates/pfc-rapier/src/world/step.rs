@@ -6,7 +6,7 @@ use pfc_core::math::Real;
 use pfc_core::model::Environment;
 use rapier3d::prelude::*;
 
-use super::agl::{AGL_BRUTE_FORCE_MAX_COLLIDERS, cast_agl, cast_scene_ray, scene_colliders};
+use super::agl::{AGL_BRUTE_FORCE_MAX_COLLIDERS, SceneRays, scene_colliders};
 use super::agl_cache::{cast_and_certify, scene_key};
 use super::aircraft::AircraftWeather;
 use super::config::{FarColliders, MAX_AGL_M, Role};
@@ -185,6 +185,14 @@ impl World {
                 continue;
             };
             let from = convert::to_core_vec(b.translation());
+            // `World::scene_rays`, from the fields: the loop holds the aircraft slots mutably.
+            let rays = SceneRays {
+                broad_phase: &self.broad_phase,
+                narrow_phase: &self.narrow_phase,
+                colliders: &self.colliders,
+                scene: &scene,
+                use_bvh,
+            };
             let cached = match &s.agl_cache {
                 Some(c) if cacheable => c.agl(key, from),
                 _ => None,
@@ -199,16 +207,7 @@ impl World {
                 }
                 None => {
                     s.agl_cache = None;
-                    cast_agl(
-                        &self.broad_phase,
-                        &self.narrow_phase,
-                        &self.bodies,
-                        &self.colliders,
-                        &scene,
-                        use_bvh,
-                        Some(handle),
-                        from,
-                    )
+                    rays.agl(&self.bodies, Some(handle), from)
                 }
             };
             s.agl = agl;
@@ -227,7 +226,6 @@ impl World {
                 let sphere = Aabb::new(c - Vector::splat(r), c + Vector::splat(r));
                 !aabbs.iter().any(|a| a.intersects(&sphere))
             };
-            let (broad_phase, narrow_phase) = (&self.broad_phase, &self.narrow_phase);
             if gear_clear {
                 s.flight.gear_in_the_air();
             } else {
@@ -235,19 +233,7 @@ impl World {
                     &mut self.bodies,
                     &self.colliders,
                     h,
-                    |bodies, ray, max| {
-                        cast_scene_ray(
-                            broad_phase,
-                            narrow_phase,
-                            bodies,
-                            &self.colliders,
-                            &scene,
-                            use_bvh,
-                            Some(handle),
-                            ray,
-                            max,
-                        )
-                    },
+                    |bodies, ray, max| rays.cast(bodies, Some(handle), ray, max),
                 );
             }
             let b = &mut self.bodies[handle];
