@@ -6,6 +6,7 @@ import logging
 import os
 import re
 from dataclasses import dataclass, field
+from collections.abc import Callable
 from typing import Any
 
 import numpy as np
@@ -327,6 +328,31 @@ class RayFleet:
             self._log.append(_Entry(method, calls))
         return results
 
+    def _each_shard(
+        self, method: str, args_of: Callable[[int], tuple[Any, ...]], *, logged: bool
+    ) -> dict[int, Any]:
+        """``_run`` on every shard, shard ``k`` called with ``args_of(k)``."""
+        calls = {k: args_of(k) for k in range(self._layout.workers)}
+        return self._run(method, calls, logged=logged)
+
+    def _each_selected(
+        self,
+        method: str,
+        split: dict[int, tuple[np.ndarray, Any]],
+        args_of: Callable[[np.ndarray, Any], tuple[Any, ...]],
+    ) -> dict[int, Any]:
+        """A logged ``_run`` on the shards ``split`` (from ``_selection``) selects aircraft of.
+
+        Shard ``k`` is called with ``args_of(positions, local)``: where its rows sit among the
+        caller's K, and its own indices (None for all). An error names the caller's positions.
+        No shard selected: no call, no result.
+        """
+        calls = {k: args_of(pos, local) for k, (pos, local) in split.items()}
+        if not calls:
+            return {}
+        where = {k: pos for k, (pos, _) in split.items()}
+        return self._run(method, calls, logged=True, positions=where)
+
     # -- checkpoints ---------------------------------------------------------------------------
 
     def _checkpoint(self) -> None:
@@ -362,7 +388,9 @@ class RayFleet:
     # -- arrays --------------------------------------------------------------------------------
 
     def _fill(self, results: dict[int, Arrays]) -> None:
-        """Copy the shards' arrays into the preallocated ``[n, ...]`` ones."""
+        """Copy the shards' arrays into the preallocated ``[n, ...]`` ones (none: nothing to do)."""
+        if not results:
+            return
         lay = self._layout
         if len(results) == lay.workers:
             parts = [results[k] for k in range(lay.workers)]
@@ -419,17 +447,15 @@ class RayFleet:
                 raise e
             np.copyto(self._controls, controls)
         ctrl = self._controls.copy()  # kept by the log: the caller may write controls in place
-        lay = self._layout
-        res = self._run("step", {k: (ctrl[lay.rows(k)], n) for k in range(lay.workers)}, logged=True)
-        self._fill(res)
+        rows = self._layout.rows
+        self._fill(self._each_shard("step", lambda k: (ctrl[rows(k)], n), logged=True))
         if self._steps - self._ckpt_steps >= self.checkpoint_every:
             self._checkpoint()
 
     def reset(self, indices: Any = None, *, seed: int | None = None) -> None:
         """Aircraft back on their grid spots at rest (all, or ``indices``), as ``Fleet.reset``."""
-        calls: dict[int, tuple[Any, ...]]
         if indices is None:
-            calls = {k: (None, seed) for k in range(self._layout.workers)}
+            self._fill(self._each_shard("reset", lambda k: (None, seed), logged=True))
         else:
             _, split = self._selection(indices)
             calls = {k: (local, seed) for k, (_, local) in split.items()}
@@ -438,7 +464,7 @@ class RayFleet:
                     calls.setdefault(k, (np.zeros(0, dtype=np.int64), seed))
             if not calls:
                 return
-        self._fill(self._run("reset", calls, logged=True))
+            self._fill(self._run("reset", calls, logged=True))
         if seed is not None:
             self._seed = int(seed)
 
@@ -463,12 +489,11 @@ class RayFleet:
             )
             if v is not None
         }
-        calls = {}
-        for k, (pos, local) in split.items():
-            calls[k] = ({**{name: a[pos] for name, a in given.items()}, "indices": local},)
-        if calls:
-            where = {k: pos for k, (pos, _) in split.items()}
-            self._fill(self._run("set_state", calls, logged=True, positions=where))
+
+        def args_of(pos: np.ndarray, local: Any) -> tuple[Any, ...]:
+            return ({**{name: a[pos] for name, a in given.items()}, "indices": local},)
+
+        self._fill(self._each_selected("set_state", split, args_of))
 
     def set_wind(self, wind: Any, *, indices: Any = None) -> None:
         """Each aircraft's own steady wind: 3 floats for all selected, or [K, 3] (m/s)."""
@@ -477,12 +502,9 @@ class RayFleet:
         per_row = arr.ndim == 2
         if per_row:
             arr = self._rows_of("wind", arr, k_rows, 3)
-        calls = {}
-        for k, (pos, local) in split.items():
-            calls[k] = (arr[pos] if per_row else arr, local)
-        if calls:
-            where = {k: pos for k, (pos, _) in split.items()}
-            self._fill(self._run("set_wind", calls, logged=True, positions=where))
+        self._fill(
+            self._each_selected("set_wind", split, lambda pos, local: (arr[pos] if per_row else arr, local))
+        )
 
     def trim(
         self,
@@ -511,12 +533,12 @@ class RayFleet:
                 per[name] = a
         if not split:  # no aircraft selected: the first shard answers as a Fleet would
             split = {0: (np.zeros(0, dtype=np.int64), np.zeros(0, dtype=np.int64))}
-        calls = {}
-        for k, (pos, local) in split.items():
+
+        def args_of(pos: np.ndarray, local: Any) -> tuple[Any, ...]:
             kw = {name: (per[name][pos] if name in per else v) for name, v in values.items()}
-            calls[k] = ({**kw, "flaps": flaps, "indices": local},)
-        where = {k: pos for k, (pos, _) in split.items()}
-        res = self._run("trim", calls, logged=True, positions=where)
+            return ({**kw, "flaps": flaps, "indices": local},)
+
+        res = self._each_selected("trim", split, args_of)
         self._fill({k: r[1:] for k, r in res.items()})
         if not per:
             return res[min(res)][0]
@@ -528,8 +550,7 @@ class RayFleet:
 
     def snapshot(self) -> RayFleetSnapshot:
         """Every shard's snapshot bytes, fetched to the driver."""
-        res = self._run("checkpoint", {k: () for k in range(self._layout.workers)}, logged=False)
-        shards = tuple(res[k][0] for k in range(self._layout.workers))
+        shards = tuple(data for data, _size in self._gather("checkpoint"))
         return RayFleetSnapshot(shards, self._layout.bounds, self._seed, self._steps, self._time)
 
     def restore(self, snapshot: RayFleetSnapshot) -> None:
@@ -545,7 +566,7 @@ class RayFleet:
                 f"{self._layout.bounds} (same n and workers needed)"
             )
         data = [ray.put(b) for b in snapshot.shards]
-        self._fill(self._run("restore", {k: (d,) for k, d in enumerate(data)}, logged=False))
+        self._fill(self._each_shard("restore", lambda k: (data[k],), logged=False))
         self._seed = snapshot.seed
         pos = self._log_base + len(self._log)
         self._ckpt = [
@@ -558,7 +579,8 @@ class RayFleet:
         self._log_base = pos
 
     def _gather(self, method: str) -> list[Any]:
-        res = self._run(method, {k: () for k in range(self._layout.workers)}, logged=False)
+        """``method`` without arguments on every shard, unlogged: the results in shard order."""
+        res = self._each_shard(method, lambda k: (), logged=False)
         return [res[k] for k in range(self._layout.workers)]
 
     @property
