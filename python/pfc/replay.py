@@ -59,6 +59,7 @@ from typing import Any, Sequence
 import numpy as np
 
 import pfc
+from pfc._args import argument_error
 from pfc._pfc import _record_row
 from pfc.render import PANEL_RGB  # panels by what moves them, the same colours as the chase view
 
@@ -122,12 +123,6 @@ def require_rerun() -> ModuleType:
             f"pfc.replay needs rerun (the rerun-sdk package): {VIZ_EXTRA_HINT}"
         ) from e
     return rerun
-
-
-def _argument_error(argument: str, message: str) -> pfc.ArgumentError:
-    e = pfc.ArgumentError(f"{argument}: {message}")
-    e.argument = argument
-    return e
 
 
 def signal_entity(aircraft: int, unit: str) -> str:
@@ -300,20 +295,20 @@ class Recorder:
         rr = require_rerun()
         self._rr = rr
         if not isinstance(sim, (pfc.Sim, pfc.Fleet)):
-            raise _argument_error(
+            raise argument_error(
                 "sim", f"expected a pfc.Sim or a pfc.Fleet, got {type(sim).__name__}"
             )
         if isinstance(every, bool) or not isinstance(every, (int, np.integer)) or every < 1:
-            raise _argument_error("every", f"must be a positive integer, got {every!r}")
+            raise argument_error("every", f"must be a positive integer, got {every!r}")
         self.sim = sim
         self.every = int(every)
         count = int(sim.aircraft_count)
         rows = list(range(min(count, DEFAULT_AIRCRAFT))) if aircraft is None else list(aircraft)
         if not rows:
-            raise _argument_error("aircraft", "expected at least one aircraft index, got none")
+            raise argument_error("aircraft", "expected at least one aircraft index, got none")
         for i in rows:
             if isinstance(i, bool) or not isinstance(i, (int, np.integer)):
-                raise _argument_error("aircraft", f"expected integer indices, got {i!r}")
+                raise argument_error("aircraft", f"expected integer indices, got {i!r}")
             if not 0 <= int(i) < count:
                 e = pfc.AircraftIndexError(
                     f"aircraft: index {i} out of range: the simulation has {count} aircraft"
@@ -321,14 +316,14 @@ class Recorder:
                 e.argument = "aircraft"
                 raise e
         if len(set(rows)) != len(rows):
-            raise _argument_error("aircraft", f"has a repeated index: {rows}")
+            raise argument_error("aircraft", f"has a repeated index: {rows}")
         self.aircraft = [int(i) for i in rows]
         self._source = _Source(sim, self.aircraft)
         self.forces = bool(forces) and not self._source.fleet
         own = recording is None
         if recording is None:
             if path is None and not spawn:
-                raise _argument_error(
+                raise argument_error(
                     "path", "give a .rrd file to write, spawn=True, or a recording of your own"
                 )
             recording = rr.RecordingStream(application_id)
@@ -431,7 +426,7 @@ class Recorder:
         if not force and steps % self.every and steps > self._last_step:
             return False  # the common case, first: most steps are not recorded
         if self._closed:
-            raise _argument_error("recorder", "is closed")
+            raise argument_error("recorder", "is closed")
         if steps < self._last_step:
             # The simulation went back (reset): carry the timelines on from the last episode.
             self._step_offset += self._last_step

@@ -32,13 +32,8 @@ from gymnasium.vector import AutoresetMode
 
 import pfc
 
+from .._args import argument_error
 from .vector import FixedWingVectorEnv
-
-
-def _argument_error(argument: str, message: str) -> pfc.ArgumentError:
-    e = pfc.ArgumentError(f"{argument}: {message}")
-    e.argument = argument
-    return e
 
 
 def make_vector_env(
@@ -48,7 +43,7 @@ def make_vector_env(
     made by ``gymnasium.make_vec(env, num_envs, vectorization_mode="vector_entry_point")``."""
     if isinstance(env, FixedWingVectorEnv):
         if env.autoreset_mode != AutoresetMode.SAME_STEP:
-            raise _argument_error(
+            raise argument_error(
                 "env",
                 f"SB3 resets an ended episode in the same step: make the vector env with "
                 f"autoreset_mode=AutoresetMode.SAME_STEP, not {env.autoreset_mode.name}",
@@ -62,7 +57,7 @@ def make_vector_env(
         **kwargs,
     )
     if not isinstance(venv, FixedWingVectorEnv):
-        raise _argument_error("env", f"{env!r} is not one of pfc.gym's environments")
+        raise argument_error("env", f"{env!r} is not one of pfc.gym's environments")
     return venv
 
 
@@ -103,7 +98,7 @@ class Sb3Adapter:
 
     def step_wait(self) -> tuple[np.ndarray, np.ndarray, np.ndarray, list[dict[str, Any]]]:
         if self._actions is None:
-            raise _argument_error("step_wait", "call step_async(actions) first")
+            raise argument_error("step_wait", "call step_async(actions) first")
         obs, reward, terminated, truncated, infos = self.venv.step(self._actions)
         self._actions = None
         dones = terminated | truncated
@@ -135,7 +130,7 @@ class Sb3Adapter:
     def _all(self, what: str, indices: None | int | Iterable[int]) -> list[int]:
         idx = self._indices(indices)
         if sorted(idx) != list(range(self.num_envs)):
-            raise _argument_error(
+            raise argument_error(
                 "indices",
                 f"the sub-envs share one Fleet, so {what} applies to all {self.num_envs} of them; "
                 f"got {len(idx)} indices",

@@ -48,6 +48,7 @@ from gymnasium.vector.utils import batch_space
 
 import pfc
 
+from .._args import argument_error, positive_int
 from .env import Axes, LevelTrim, controls_of, trim_controls
 from .registry import task_class
 from .rendering import FRAME_SIZE, RENDER_MODES, Renderer
@@ -57,18 +58,6 @@ from .tasks import Flight, HeadingHold, Task
 SEED_LIMIT = 2**64
 
 
-def _argument_error(argument: str, message: str) -> pfc.ArgumentError:
-    e = pfc.ArgumentError(f"{argument}: {message}")
-    e.argument = argument
-    return e
-
-
-def _positive_int(argument: str, value: Any) -> int:
-    if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or value < 1:
-        raise _argument_error(argument, f"must be an integer >= 1, got {value!r}")
-    return int(value)
-
-
 def _autoreset_mode(value: Any) -> AutoresetMode:
     if isinstance(value, AutoresetMode):
         return value
@@ -76,7 +65,7 @@ def _autoreset_mode(value: Any) -> AutoresetMode:
         if value in (mode.value, mode.name):
             return mode
     names = ", ".join(m.name for m in AutoresetMode)
-    raise _argument_error("autoreset_mode", f"must be one of {names}, got {value!r}")
+    raise argument_error("autoreset_mode", f"must be one of {names}, got {value!r}")
 
 
 class FixedWingVectorEnv(VectorEnv[np.ndarray, np.ndarray, np.ndarray]):
@@ -121,11 +110,11 @@ class FixedWingVectorEnv(VectorEnv[np.ndarray, np.ndarray, np.ndarray]):
         render_envs: Sequence[int] = (0,),
         backend: Callable[..., Any] | None = None,
     ) -> None:
-        n = _positive_int("num_envs", num_envs)
+        n = positive_int("num_envs", num_envs)
         cls = task_class(task)
         self.num_envs = n
-        self.frame_skip = _positive_int("frame_skip", frame_skip)
-        self.max_episode_steps = _positive_int(
+        self.frame_skip = positive_int("frame_skip", frame_skip)
+        self.max_episode_steps = positive_int(
             "max_episode_steps",
             cls.max_episode_steps if max_episode_steps is None else max_episode_steps,
         )
@@ -166,7 +155,7 @@ class FixedWingVectorEnv(VectorEnv[np.ndarray, np.ndarray, np.ndarray]):
         rows = list(render_envs)
         bad = [r for r in rows if not (isinstance(r, (int, np.integer)) and 0 <= r < n)]
         if bad or not rows:
-            raise _argument_error(
+            raise argument_error(
                 "render_envs", f"expected sub-env indices in [0, {n}), got {rows!r}"
             )
         self._renderer = Renderer(
@@ -228,12 +217,12 @@ class FixedWingVectorEnv(VectorEnv[np.ndarray, np.ndarray, np.ndarray]):
         if seed is None:
             return None
         if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)):
-            raise _argument_error(
+            raise argument_error(
                 "seed",
                 f"must be one int (sub-env i is seeded seed + i) or None, got {type(seed).__name__}",
             )
         if not 0 <= seed <= SEED_LIMIT - self.num_envs:
-            raise _argument_error(
+            raise argument_error(
                 "seed",
                 f"must be in [0, 2**64 - num_envs] = [0, {SEED_LIMIT - self.num_envs}] so that "
                 f"every sub-env seed fits the Fleet's 64 bits, got {seed}",
@@ -243,13 +232,13 @@ class FixedWingVectorEnv(VectorEnv[np.ndarray, np.ndarray, np.ndarray]):
     def _reset_mask(self, mask: Any) -> np.ndarray:
         if not (isinstance(mask, np.ndarray) and mask.dtype == np.bool_ and mask.shape == (self.num_envs,)):
             got = f"{mask.dtype} {mask.shape}" if isinstance(mask, np.ndarray) else type(mask).__name__
-            raise _argument_error(
+            raise argument_error(
                 "options['reset_mask']",
                 f"must be a numpy bool array of shape ({self.num_envs},), got {got}",
             )
         rows = np.flatnonzero(mask)
         if len(rows) == 0:
-            raise _argument_error("options['reset_mask']", "must be True for at least one sub-env")
+            raise argument_error("options['reset_mask']", "must be True for at least one sub-env")
         return rows
 
     def reset(
@@ -260,13 +249,13 @@ class FixedWingVectorEnv(VectorEnv[np.ndarray, np.ndarray, np.ndarray]):
         if mask is not None:
             rows = self._reset_mask(mask)
             if s is not None:
-                raise _argument_error(
+                raise argument_error(
                     "seed",
                     "cannot reseed part of the Fleet: its gust phases follow one seed; reset "
                     "every sub-env to reseed",
                 )
             if self._rngs is None:
-                raise _argument_error("options['reset_mask']", "reset every sub-env first")
+                raise argument_error("options['reset_mask']", "reset every sub-env first")
             self._start(rows)
         else:
             if s is None and self._rngs is None:
@@ -298,13 +287,13 @@ class FixedWingVectorEnv(VectorEnv[np.ndarray, np.ndarray, np.ndarray]):
                 pass
         if a is None or a.shape != want:
             got = f"shape {a.shape}" if a is not None else f"length {claimed} ({type(actions).__name__})"
-            raise _argument_error(
+            raise argument_error(
                 "actions",
                 f"expected shape {want} ({self.axes.describe()} per sub-env), got {got}",
             )
         bad = np.flatnonzero(~np.isfinite(a).all(axis=1))
         if len(bad):
-            raise _argument_error(
+            raise argument_error(
                 "actions", f"must be finite; sub-env {int(bad[0])} has {a[bad[0]].tolist()}"
             )
         return np.clip(a, -1.0, 1.0)
@@ -313,11 +302,11 @@ class FixedWingVectorEnv(VectorEnv[np.ndarray, np.ndarray, np.ndarray]):
         self, actions: np.ndarray
     ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, dict[str, Any]]:
         if self._rngs is None:
-            raise _argument_error("step", "call reset() before the first step")
+            raise argument_error("step", "call reset() before the first step")
         a = self._actions(actions)
         pending = np.flatnonzero(self._autoreset)
         if self.autoreset_mode == AutoresetMode.DISABLED and len(pending):
-            raise _argument_error(
+            raise argument_error(
                 "step",
                 f"sub-envs {pending.tolist()[:8]} ended; with autoreset DISABLED, reset them "
                 "(reset(options={'reset_mask': mask})) before the next step",

@@ -25,25 +25,13 @@ from typing import Any
 
 import numpy as np
 
-from ..errors import AircraftIndexError, ArgumentError
+from .._args import argument_error, positive_int
+from ..errors import AircraftIndexError
 
 #: Most aircraft in one rapier world of a ``pfc.Fleet`` (``MAX_AIRCRAFT_PER_WORLD`` in
 #: crates/pfc-py/src/fleet_shard.rs): a fleet of n has ``ceil(n / WORLD)`` worlds in its shard
 #: layout, and a worker holds at least one.
 WORLD = 64
-
-
-def argument_error(argument: str, message: str) -> ArgumentError:
-    """``pfc.ArgumentError`` with ``.argument`` set, its message starting with the name."""
-    e = ArgumentError(f"{argument}: {message}")
-    e.argument = argument
-    return e
-
-
-def positive_int(argument: str, value: Any) -> int:
-    if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or value < 1:
-        raise argument_error(argument, f"must be an integer >= 1, got {value!r}")
-    return int(value)
 
 
 @dataclass(frozen=True)
