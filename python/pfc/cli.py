@@ -134,12 +134,17 @@ def _seconds(text: str) -> float:
     return value
 
 
-def _seed(text: str) -> int:
-    """A gust seed: an integer in [0, 2**64), as ``pfc.Sim(seed=)`` takes."""
+def _integer(text: str) -> int:
+    """An integer, as Python's ``int`` reads it."""
     try:
-        value = int(text)
+        return int(text)
     except ValueError:
         raise argparse.ArgumentTypeError(f"expected an integer, got {text!r}") from None
+
+
+def _seed(text: str) -> int:
+    """A gust seed: an integer in [0, 2**64), as ``pfc.Sim(seed=)`` takes."""
+    value = _integer(text)
     if not 0 <= value < 2**64:
         raise argparse.ArgumentTypeError(f"must be an integer in [0, 2**64), got {text}")
     return value
@@ -224,10 +229,7 @@ def _rrd(text: str) -> str:
 
 def _every(text: str) -> int:
     """A positive step count (``--rerun-every``)."""
-    try:
-        value = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"expected an integer, got {text!r}") from None
+    value = _integer(text)
     if value < 1:
         raise argparse.ArgumentTypeError(f"must be a positive integer, got {text}")
     return value
