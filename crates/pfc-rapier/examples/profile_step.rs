@@ -14,7 +14,8 @@
 //! `num_internal_stabilization_iterations` and `max_ccd_substeps`), `PFC_SUMMED=0`
 //! (`WorldConfig::impulse_mode` `PerPoint` instead of the default `Summed`; a bare body then gets
 //! one impulse at a point per panel, engine and drag a step instead of one `apply_impulse` and
-//! one `apply_torque_impulse`).
+//! one `apply_torque_impulse`), `PFC_FREE=0` (`WorldConfig::free_flight` off: rapier steps every
+//! time).
 use std::sync::Arc;
 
 use pfc_core::math::Vec3;
@@ -87,6 +88,7 @@ fn main() {
         } else {
             ImpulseMode::Summed
         },
+        free_flight: env("PFC_FREE").is_none_or(|v| v != 0),
         ..Default::default()
     });
     if let Some(v) = env("PFC_ITERS") {
@@ -169,4 +171,5 @@ fn main() {
         e * 1e6 / steps as f64,
         e * 1e6 / (steps * n) as f64
     );
+    println!("digest {:#018x}", w.digest());
 }

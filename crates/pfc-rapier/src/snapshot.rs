@@ -142,6 +142,9 @@ impl World {
             // Scratch buffers, refilled every step.
             scene_buffer: _,
             scene_aabbs: _,
+            free_moves: _,
+            // A diagnostic count, not part of the state.
+            free_substeps: _,
             synced_colliders,
         } = self;
         WorldSnapshot {
@@ -209,6 +212,9 @@ impl World {
             // Kept: scratch buffers, refilled every step.
             scene_buffer: _,
             scene_aabbs: _,
+            free_moves: _,
+            // A diagnostic count, not part of the state.
+            free_substeps: _,
             synced_colliders: w_synced_colliders,
         } = self;
         // Whole new values, as cloned (not `clone_from`, which could keep a map's old layout).

@@ -86,6 +86,13 @@ pub struct WorldConfig {
     /// fuselage drag). The same physics, rounded differently ([`crate::body`]); one aircraft can
     /// be switched later with `World::flight_mut(id)?.set_impulse_mode(..)`.
     pub impulse_mode: ImpulseMode,
+    /// Fly the steps in which no aircraft can reach the scene without rapier's pipeline (the
+    /// default): the world moves the bodies with rapier's own arithmetic for a body without
+    /// contacts, which gives the same bits for about 12 k instructions fewer per step of a
+    /// one-aircraft world. It only applies with [`FarColliders::Disable`], a small fixed scene and
+    /// a world of nothing but aircraft; the rule is in `world/free_flight.rs`. `false`: rapier
+    /// steps every time.
+    pub free_flight: bool,
 }
 
 /// What happens to an aircraft's colliders while it is far from every scene collider.
@@ -115,6 +122,7 @@ impl Default for WorldConfig {
             ccd: true,
             far_colliders: FarColliders::Keep,
             impulse_mode: ImpulseMode::Summed,
+            free_flight: true,
         }
     }
 }

@@ -73,10 +73,11 @@
 //! | `step.rs` | the fixed step and its planner: CCD, solver substeps, far colliders |
 //! | `agl.rs` | the AGL rays into the scene |
 //! | `agl_cache.rs` | AGL without a ray every tick: a flat top and an obstacle-free square, certified by the last ray |
+//! | `free_flight.rs` | the steps without rapier's pipeline: free bodies moved with rapier's own arithmetic |
 //! | `digest.rs` | [`World::digest`], a hash of a run |
 //!
-//! The children import each other downward only (`config`, `spawn` and `agl_cache` at the
-//! bottom, then `state`, then `agl`, then `aircraft`, then `step`); this file only declares and
+//! The children import each other downward only (`config`, `spawn`, `agl_cache` and
+//! `free_flight` at the bottom, then `state`, then `agl`, then `aircraft`, then `step`); this file only declares and
 //! re-exports them.
 
 mod agl;
@@ -84,6 +85,7 @@ mod agl_cache;
 mod aircraft;
 pub(crate) mod config;
 mod digest;
+mod free_flight;
 pub(crate) mod spawn;
 mod state;
 mod step;

@@ -14,6 +14,7 @@ use super::agl_cache::AglCache;
 use super::config::{
     GROUND_FRICTION, GROUND_HALF_EXTENT_M, GROUND_HALF_THICKNESS_M, Ground, WorldConfig,
 };
+use super::free_flight::FreeMove;
 use super::spawn::AircraftPose;
 use crate::body::FlightBody;
 use crate::convert;
@@ -84,6 +85,10 @@ pub struct World {
     pub(crate) ground: Option<ColliderHandle>,
     pub(crate) scene_buffer: Vec<ColliderHandle>,
     pub(crate) scene_aabbs: Vec<Aabb>,
+    /// The moves of a free-flight step, checked before any is written (`free_flight.rs`).
+    pub(crate) free_moves: Vec<FreeMove>,
+    /// Substeps flown without rapier's pipeline ([`World::free_substeps`]).
+    pub(crate) free_substeps: u64,
     /// `colliders.len()` after the last rapier step: while it differs, the broad phase does not yet
     /// know every collider and the AGL rays test the colliders one by one.
     pub(crate) synced_colliders: usize,
@@ -127,6 +132,8 @@ impl World {
             ground: None,
             scene_buffer: Vec::new(),
             scene_aabbs: Vec::new(),
+            free_moves: Vec::new(),
+            free_substeps: 0,
             synced_colliders: usize::MAX,
         };
         if world.config.ground == Ground::Runway {
@@ -171,6 +178,13 @@ impl World {
     /// Fixed steps taken.
     pub fn steps(&self) -> u64 {
         self.steps
+    }
+
+    /// How many substeps this world flew without rapier's pipeline, every aircraft free
+    /// ([`WorldConfig::free_flight`]), since it was built: a diagnostic, not part of snapshots
+    /// (a restore leaves it as it is).
+    pub fn free_substeps(&self) -> u64 {
+        self.free_substeps
     }
 
     /// The fixed step, s.

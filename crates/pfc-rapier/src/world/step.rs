@@ -10,6 +10,7 @@ use super::agl::{AGL_BRUTE_FORCE_MAX_COLLIDERS, cast_agl, cast_scene_ray, scene_
 use super::agl_cache::{cast_and_certify, scene_key};
 use super::aircraft::AircraftWeather;
 use super::config::{FarColliders, MAX_AGL_M, Role};
+use super::free_flight::integrate_free;
 use super::state::World;
 use crate::agl::agl_filter;
 use crate::convert;
@@ -68,28 +69,50 @@ impl World {
             if plan.one_substep {
                 params.num_solver_iterations = 1;
             }
-            self.pipeline.step(
-                Vector::new(0.0, -self.config.gravity, 0.0),
-                &params,
-                &mut self.islands,
-                &mut self.broad_phase,
-                &mut self.narrow_phase,
-                &mut self.bodies,
-                &mut self.colliders,
-                &mut self.impulse_joints,
-                &mut self.multibody_joints,
-                &mut self.soft_bodies,
-                &mut self.ccd_solver,
-                &(),
-                &(),
-            );
-            self.synced_colliders = self.colliders.len();
+            let gravity = Vector::new(0.0, -self.config.gravity, 0.0);
+            // No aircraft can reach the scene: rapier's step would only move free bodies, which
+            // the world does itself with the same arithmetic (`free_flight.rs`).
+            let free = plan.free
+                && integrate_free(
+                    &mut self.bodies,
+                    &mut self.colliders,
+                    self.slots.iter().flatten().map(|s| s.flight.handle()),
+                    &mut self.free_moves,
+                    gravity,
+                    h,
+                    params.max_linear_velocity(),
+                );
+            if free {
+                self.free_substeps += 1;
+            } else {
+                self.rapier_step(gravity, &params);
+            }
             if self.config.role == Role::Authority {
                 self.observe_contacts(h);
             }
             self.time += f64::from(h);
         }
         self.steps += 1;
+    }
+
+    /// One step of rapier's pipeline with `params`.
+    fn rapier_step(&mut self, gravity: Vector, params: &IntegrationParameters) {
+        self.pipeline.step(
+            gravity,
+            params,
+            &mut self.islands,
+            &mut self.broad_phase,
+            &mut self.narrow_phase,
+            &mut self.bodies,
+            &mut self.colliders,
+            &mut self.impulse_joints,
+            &mut self.multibody_joints,
+            &mut self.soft_bodies,
+            &mut self.ccd_solver,
+            &(),
+            &(),
+        );
+        self.synced_colliders = self.colliders.len();
     }
 
     /// After a rapier substep of `h` seconds that started at `self.time`: what touched the scene,
@@ -170,6 +193,22 @@ impl World {
                 .is_some(),
         };
         let mut ccd = self.config.ccd && proximity == Proximity::Always;
+        // Free flight (`free_flight.rs`): far aircraft without colliders in a small fixed scene,
+        // in a world that rapier would solve in one substep and that holds nothing else; then
+        // every aircraft must be far and in the air (checked below).
+        let iterations = self.integration_parameters.num_solver_iterations;
+        let mut free = self.config.free_flight
+            && self.config.role == Role::Authority
+            && lean
+            && proximity == Proximity::List
+            && iterations >= 1
+            && (one_substep || iterations == 1)
+            && self.bodies.len() == self.slots.iter().flatten().count()
+            && self.impulse_joints.is_empty()
+            && self.multibody_joints.multibodies().next().is_none()
+            && self.soft_bodies.is_empty()
+            && self.synced_colliders == self.colliders.len()
+            && self.integration_parameters.dt > 0.0;
         // AGL from the last ray's certificate where it holds (`agl_cache`): a small fixed scene.
         let cacheable = !moving_scene && !use_bvh && scene.len() <= AGL_BRUTE_FORCE_MAX_COLLIDERS;
         let key = if cacheable {
@@ -282,6 +321,13 @@ impl World {
             if b.additional_solver_iterations() != extra {
                 b.set_additional_solver_iterations(extra);
             }
+            let f = &s.flight;
+            free = free
+                && !s.near
+                && b.additional_solver_iterations() == 0
+                && b.additional_pgs_iterations() == 0
+                && f.contacts().airborne()
+                && !f.gear().iter().any(|w| w.contact);
             // An aircraft that is not near is too far from the scene for CCD to matter.
             if self.config.ccd && !ccd && s.near {
                 ccd = reaches(
@@ -293,7 +339,11 @@ impl World {
         }
         self.scene_buffer = scene;
         self.scene_aabbs = aabbs;
-        Plan { ccd, one_substep }
+        Plan {
+            ccd,
+            one_substep,
+            free,
+        }
     }
 }
 
@@ -304,6 +354,8 @@ struct Plan {
     ccd: bool,
     /// One solver substep (aircraft near the scene get the others back).
     one_substep: bool,
+    /// No rapier step: every aircraft flies free (`free_flight.rs`).
+    free: bool,
 }
 
 impl Default for Plan {
@@ -311,6 +363,7 @@ impl Default for Plan {
         Self {
             ccd: true,
             one_substep: false,
+            free: false,
         }
     }
 }

@@ -1,0 +1,275 @@
+//! Free flight (`crates/pfc-rapier/src/world/free_flight.rs`): in the steps where no aircraft can
+//! reach the scene, the world moves the bodies itself instead of stepping rapier's pipeline. Each
+//! test flies two worlds side by side, one with `WorldConfig::free_flight` and one without, both
+//! with `FarColliders::Disable` (as `pfc.Sim` and `pfc.Fleet` fly), and compares them after every
+//! step with `World::digest` (every body's pose and velocities and every signal, bit for bit). A
+//! single differing bit anywhere in a run fails it.
+//!
+//! The runs cross the boundary both ways: a take-off from the runway (rapier) into the climb
+//! (free), and a glide from 60 m (free) down to a touchdown and roll-out (rapier).
+
+use pfc::core::trim::TrimTarget;
+use pfc::core::wind::ConstantWind;
+use pfc::math::{Real, Vec3};
+use pfc::prelude::*;
+use pfc::rapier::pilot::{MissionConfig, ScriptedFlight};
+use pfc::rapier::rapier3d::prelude::Vector;
+use pfc::rapier::world::gear_height;
+use pfc::rapier::{
+    AircraftId, AircraftPose, FarColliders, Spawn, World, WorldConfig, presets, trim,
+};
+
+const HZ: usize = 120;
+
+fn config(free_flight: bool) -> WorldConfig {
+    WorldConfig {
+        far_colliders: FarColliders::Disable,
+        free_flight,
+        seed: 3,
+        ..Default::default()
+    }
+}
+
+/// The world with free flight and the one without, stepped together.
+struct Pair {
+    free: World,
+    rapier: World,
+}
+
+impl Pair {
+    fn new() -> Self {
+        Self {
+            free: World::new(config(true)),
+            rapier: World::new(config(false)),
+        }
+    }
+
+    /// Run `f` on both worlds.
+    fn both<T>(&mut self, mut f: impl FnMut(&mut World) -> T) -> (T, T) {
+        (f(&mut self.free), f(&mut self.rapier))
+    }
+
+    /// One step of each; panics at the first step whose digests differ. Returns whether the
+    /// free world flew this step without rapier's pipeline.
+    fn step(&mut self, k: usize) -> bool {
+        let before = self.free.free_substeps();
+        self.both(World::step);
+        let (a, b) = (self.free.digest(), self.rapier.digest());
+        assert_eq!(a, b, "step {k}: the free world differs from rapier's");
+        assert_eq!(self.rapier.free_substeps(), 0);
+        self.free.free_substeps() > before
+    }
+}
+
+/// Take-off at full throttle under the scripted pilot, then 45 s of climb: on the runway and
+/// just after lift-off rapier steps (the gear is on the ground, then the aircraft is near it);
+/// once the trainer is well clear (its reach box more than 10 m from the ground's), every step is
+/// free; the two worlds agree bit for bit all along. The free steps start once, and stay.
+#[test]
+fn a_take_off_and_climb_out_gives_rapiers_bits_and_flies_free_once_clear() {
+    let trainer = presets::trainer();
+    let g = gear_height(&trainer);
+    let mut p = Pair::new();
+    let (id, _) = p.both(|w| w.spawn(trainer.clone(), &Spawn::on_runway(g)));
+    let mut pilots = (
+        ScriptedFlight::new(MissionConfig::default()),
+        ScriptedFlight::new(MissionConfig::default()),
+    );
+    let dt = p.free.dt();
+    let mut free = Vec::new();
+    let mut agl = Vec::new();
+    for k in 0..60 * HZ {
+        let c = pilots.0.update(p.free.signals(id).unwrap(), dt);
+        p.free.set_controls(id, c).unwrap();
+        let c = pilots.1.update(p.rapier.signals(id).unwrap(), dt);
+        p.rapier.set_controls(id, c).unwrap();
+        free.push(p.step(k));
+        agl.push(p.free.agl(id).unwrap());
+    }
+    let first = free.iter().position(|f| *f).expect("never flew free");
+    // On the ground and in the first metres of the climb, rapier; from then on, free.
+    assert!(free[first..].iter().all(|f| *f), "free flight stopped");
+    assert!(
+        (10.0..40.0).contains(&agl[first]),
+        "first free step at {} m AGL",
+        agl[first]
+    );
+    assert!(first > 10 * HZ, "free after only {first} steps");
+    assert_eq!(p.free.free_substeps(), (60 * HZ - first) as u64);
+}
+
+/// The trainer trimmed on a 3° glide at 35 m/s from 60 m up (sinking 35·sin 3° = 1.83 m/s), with
+/// the power cut 3 m above the runway, down to a touchdown on its wheels and 6 s of roll-out:
+/// free from the second step (the first takes the new colliders into rapier's broad phase), then
+/// rapier from about 5 m AGL down (the reach box 2 m from the ground's), the same bits in both worlds all the way.
+#[test]
+fn a_glide_down_to_touchdown_gives_rapiers_bits_and_leaves_free_flight_near_the_ground() {
+    let trainer = presets::trainer();
+    let mut p = Pair::new();
+    let id: AircraftId = p
+        .both(|w| {
+            w.add_aircraft(
+                trainer.clone(),
+                AircraftPose::at(Vec3::new(0.0, 60.0, 0.0)),
+                Vec3::zeros(),
+            )
+        })
+        .0;
+    let glide = trim::steady(
+        &trainer,
+        &TrimTarget {
+            flight_path: (-3.0 as Real).to_radians(),
+            ..TrimTarget::level(35.0, 60.0)
+        },
+    )
+    .unwrap();
+    p.both(|w| w.retrim(id, &glide).unwrap());
+    let mut free = Vec::new();
+    let mut k = 0;
+    // About 31 s down the glide to 3 m.
+    while p.free.agl(id).unwrap() > 3.0 || k == 0 {
+        free.push((p.step(k), p.free.agl(id).unwrap()));
+        k += 1;
+        assert!(k < 60 * HZ, "still at {} m", p.free.agl(id).unwrap());
+    }
+    p.both(|w| w.flight_mut(id).unwrap().inputs.controls.throttle = 0.0);
+    for _ in 0..6 * HZ {
+        free.push((p.step(k), p.free.agl(id).unwrap()));
+        k += 1;
+    }
+    let last_free = free.iter().rposition(|(f, _)| *f).expect("never flew free");
+    // The first step after a spawn is rapier's: its broad phase has to take in the new
+    // aircraft's colliders. Free from the second.
+    assert!(!free[0].0, "free at the spawn");
+    assert!(
+        free[1..=last_free].iter().all(|(f, _)| *f),
+        "not free at first"
+    );
+    let left_at = free[last_free].1;
+    assert!(
+        (3.0..20.0).contains(&left_at),
+        "left free flight at {left_at} m"
+    );
+    let c = p.free.contacts(id).unwrap();
+    let td = c.touchdown.expect("it touched down");
+    assert!(!c.crashed(), "{c:?}");
+    assert!((1.0..2.6).contains(&td.sink_rate_ms), "{td:?}");
+    assert_eq!(c, p.rapier.contacts(id).unwrap());
+}
+
+/// A snapshot taken after 100 free steps, restored into a new world, continues as the original
+/// does, bit for bit, for 200 more free steps, and both are still rapier's bits.
+#[test]
+fn a_snapshot_after_free_steps_restores_and_continues_bit_for_bit() {
+    let mut p = Pair::new();
+    let trainer = std::sync::Arc::new(presets::trainer());
+    p.both(|w| {
+        w.spawn_trimmed(trainer.clone(), Vec3::new(0.0, 800.0, 0.0), 0.0, 50.0)
+            .unwrap()
+    });
+    // The first step after a spawn is rapier's (its broad phase takes in the new colliders).
+    assert!(!p.step(0));
+    for k in 1..100 {
+        assert!(p.step(k), "step {k} not free at 800 m");
+    }
+    let snap = p.free.snapshot();
+    let mut restored = World::new(config(true));
+    restored.restore(&snap);
+    for k in 100..300 {
+        assert!(p.step(k));
+        restored.step();
+        assert_eq!(
+            restored.digest(),
+            p.free.digest(),
+            "step {k} after the restore"
+        );
+    }
+}
+
+/// rapier's speed cap holds in free flight: with `normalized_max_linear_velocity` at 40 m/s
+/// (rapier's default is 400), an aircraft trimmed at 50 m/s at 800 m ends every step at exactly
+/// the cap or below, the same bits as rapier; a teleport to a height that is not a number is
+/// the guards', and a force that is not a number is rapier's quarantine's, the same in both.
+#[test]
+fn the_speed_cap_and_a_nan_teleport_are_rapiers_in_free_flight() {
+    let mut p = Pair::new();
+    let trainer = std::sync::Arc::new(presets::trainer());
+    let (id, _) = p.both(|w| {
+        w.integration_parameters.normalized_max_linear_velocity = 40.0;
+        w.spawn_trimmed(trainer.clone(), Vec3::new(0.0, 800.0, 0.0), 0.0, 50.0)
+            .unwrap()
+            .0
+    });
+    p.step(0);
+    for k in 1..120 {
+        assert!(p.step(k));
+        let v = p.free.body(id).unwrap().linvel().length();
+        assert!(
+            v <= 40.0 * (1.0 + 1e-6),
+            "step {k}: {v} m/s over the 40 m/s cap"
+        );
+    }
+    // A teleport to a height that is not a number: the guards put the aircraft back before its
+    // flight model's tick, in both worlds alike.
+    let mut state = p.free.body_state(id).unwrap();
+    state.position.y = Real::NAN;
+    p.both(|w| w.set_body_state(id, &state).unwrap());
+    p.step(120);
+    assert!(p.free.body_state(id).unwrap().position.y.is_finite());
+    // A force of the user's that is not a number reaches the integration: that step is rapier's
+    // (its quarantine decides), the same in both worlds.
+    let h = p.free.body_handle(id).unwrap();
+    p.both(|w| w.bodies[h].add_force(Vector::new(0.0, Real::NAN, 0.0), true));
+    assert!(!p.step(121), "a force that is not a number flew free");
+    p.both(|w| w.bodies[h].reset_forces(true));
+    for k in 122..240 {
+        p.step(k);
+    }
+}
+
+/// The golden-digest run of `tests/rapier_determinism.rs` (one trainer at 400 m in gusts and an
+/// 8 m/s wind, one taking off at full throttle) with the aircraft colliders off while far: 10 000 steps, free
+/// and not, the same digest at every step; the free world flies free once the second aircraft is
+/// clear of the runway.
+#[test]
+fn two_aircraft_ten_thousand_steps_in_gusts_give_rapiers_bits() {
+    let mut p = Pair::new();
+    let trainer = std::sync::Arc::new(presets::trainer());
+    let g = gear_height(&trainer);
+    p.both(|w| {
+        w.set_weather(Box::new(ConstantWind::from_direction(8.0, 300.0)));
+        w.spawn(
+            trainer.clone(),
+            &Spawn::new(AircraftPose::from_attitude(
+                Vec3::new(0.0, 400.0, 0.0),
+                30.0,
+                2.0,
+                5.0,
+            ))
+            .forward_speed(48.0)
+            .gust_seed(0.3)
+            .engine_rpm(2000.0)
+            .controls(ControlInputs {
+                pitch: 0.05,
+                roll: 0.1,
+                yaw: -0.05,
+                throttle: 0.6,
+                flaps: 0.0,
+                ..Default::default()
+            }),
+        );
+        w.spawn(
+            trainer.clone(),
+            &Spawn::on_runway(g).controls(ControlInputs {
+                throttle: 1.0,
+                pitch: 0.2,
+                ..Default::default()
+            }),
+        )
+    });
+    let mut free = 0;
+    for k in 0..10_000 {
+        free += usize::from(p.step(k));
+    }
+    assert!(free > 1000, "only {free} free steps");
+}
