@@ -5,7 +5,10 @@
 //!
 //! - `flight/N`: a [`World`] with N trainers in trimmed flight, far apart; one `World::step`.
 //! - `flight_lean/N`: the same with [`FarColliders::Disable`], as `pfc.Sim` and `pfc.Fleet` run:
-//!   the aircraft's colliders are off while they are far from the ground.
+//!   the aircraft's colliders are off while they are far from the ground, and (far from it)
+//!   the steps fly free of rapier's pipeline (`WorldConfig::free_flight`, the default).
+//! - `flight_lean_rapier/N`: `flight_lean` with `free_flight` off: rapier steps every time (the
+//!   same bits).
 //! - `bare/N`: the same world and the same bodies (colliders, mass, groups), no flight model:
 //!   each body gets as many impulses at points as a trainer's tick applies, then a rapier step
 //!   with what an aircraft in flight gets (one solver substep, no CCD pass: nothing is near).
@@ -31,9 +34,10 @@ fn grid(i: usize, n: usize) -> Vec3 {
     Vec3::new(x as Real * SPACING_M, ALTITUDE_M, z as Real * SPACING_M)
 }
 
-fn flight_world(n: usize, far_colliders: FarColliders) -> World {
+fn flight_world(n: usize, far_colliders: FarColliders, free_flight: bool) -> World {
     let mut w = World::new(WorldConfig {
         far_colliders,
+        free_flight,
         ..Default::default()
     });
     let trainer = Arc::new(presets::trainer());
@@ -111,11 +115,12 @@ fn bench(c: &mut Criterion) {
     let mut g = c.benchmark_group("step");
     for n in [1usize, 64, 1024] {
         g.throughput(Throughput::Elements(n as u64));
-        for (name, far) in [
-            ("flight", FarColliders::Keep),
-            ("flight_lean", FarColliders::Disable),
+        for (name, far, free) in [
+            ("flight", FarColliders::Keep, true),
+            ("flight_lean", FarColliders::Disable, true),
+            ("flight_lean_rapier", FarColliders::Disable, false),
         ] {
-            let mut w = flight_world(n, far);
+            let mut w = flight_world(n, far, free);
             g.bench_with_input(BenchmarkId::new(name, n), &n, |b, _| {
                 b.iter(|| {
                     w.step();

@@ -42,7 +42,10 @@
 //!   aircraft, an aircraft far from the scene is solved in one substep instead of
 //!   `num_solver_iterations` (those are for contacts); and with [`FarColliders::Disable`] it
 //!   leaves rapier's broad phase altogether. The world sets the aircraft bodies'
-//!   `additional_solver_iterations` itself.
+//!   `additional_solver_iterations` itself. With [`FarColliders::Disable`] in a small fixed
+//!   scene, a step in which no aircraft can reach the scene does not call rapier's pipeline at
+//!   all: the world moves the bodies with rapier's own arithmetic for a body without contacts,
+//!   the same bits ([`WorldConfig::free_flight`], `free_flight.rs`).
 //! - **Weather**: one [`WeatherSource`](pfc_core::wind::WeatherSource) for the whole world, calm
 //!   by default, plus any steady wind of an aircraft's own on top of it
 //!   ([`World::set_aircraft_wind`]).
