@@ -98,6 +98,55 @@ fn a_take_off_and_climb_out_gives_rapiers_bits_and_flies_free_once_clear() {
     assert_eq!(p.free.free_substeps(), (60 * HZ - first) as u64);
 }
 
+/// One flight across the boundary both ways: the take-off and 45 s of climb above, then the power
+/// off and the stick centred, gliding back down to the runway until the wheels or the airframe
+/// touch it (within 120 s): rapier on the runway, free in the climb and most of the glide, rapier
+/// again near the ground, and the same bits in both worlds at every step.
+#[test]
+fn a_take_off_climb_glide_and_touchdown_cross_the_boundary_both_ways_with_rapiers_bits() {
+    let trainer = presets::trainer();
+    let g = gear_height(&trainer);
+    let mut p = Pair::new();
+    let (id, _) = p.both(|w| w.spawn(trainer.clone(), &Spawn::on_runway(g)));
+    let mut pilots = (
+        ScriptedFlight::new(MissionConfig::default()),
+        ScriptedFlight::new(MissionConfig::default()),
+    );
+    let dt = p.free.dt();
+    let mut free = Vec::new();
+    for k in 0..60 * HZ {
+        let c = pilots.0.update(p.free.signals(id).unwrap(), dt);
+        p.free.set_controls(id, c).unwrap();
+        let c = pilots.1.update(p.rapier.signals(id).unwrap(), dt);
+        p.rapier.set_controls(id, c).unwrap();
+        free.push(p.step(k));
+    }
+    let climbed = p.free.agl(id).unwrap();
+    assert!(free[60 * HZ - 1], "not free at {climbed} m after the climb");
+    p.both(|w| w.set_controls(id, ControlInputs::default()).unwrap());
+    let mut down = None;
+    for k in 60 * HZ..180 * HZ {
+        free.push(p.step(k));
+        if p.free.contacts(id).unwrap().airborne() {
+            continue;
+        }
+        down = Some(k);
+        break;
+    }
+    let down = down.unwrap_or_else(|| panic!("still at {} m", p.free.agl(id).unwrap()));
+    let last_free = free.iter().rposition(|f| *f).unwrap();
+    assert!(last_free > 60 * HZ, "the glide never flew free");
+    assert!(
+        down > last_free,
+        "on the ground at step {down}, free at {last_free}"
+    );
+    assert_eq!(p.free.contacts(id).unwrap(), p.rapier.contacts(id).unwrap());
+    println!(
+        "climbed to {climbed:.0} m; rapier again {:.1} s before touching the runway",
+        (down - last_free) as Real / HZ as Real
+    );
+}
+
 /// The trainer trimmed on a 3° glide at 35 m/s from 60 m up (sinking 35·sin 3° = 1.83 m/s), with
 /// the power cut 3 m above the runway, down to a touchdown on its wheels and 6 s of roll-out:
 /// free from the second step (the first takes the new colliders into rapier's broad phase), then

@@ -41,8 +41,11 @@ pub(crate) const WORLDS_PER_THREAD: usize = 4;
 
 /// Most aircraft in one world. Each world's rapier step has a fixed cost (about as much as three
 /// aircraft), and rapier's per-body cost grows a little with the world: counted in instructions
-/// (callgrind, 1024 trainers in flight, one thread) a Fleet is cheapest with worlds of 64
-/// (32: +12 %; 128, 256 and 1024: +2 to +3 %), and smaller worlds also stay in the caches.
+/// (callgrind, 1024 trainers in flight, one thread) a Fleet was cheapest with worlds of 64
+/// (32: +12 %; 128, 256 and 1024: +2 to +3 %), and smaller worlds also stay in the caches. That
+/// was measured before the worlds flew free of rapier's pipeline while every aircraft is far from
+/// the ground (`WorldConfig::free_flight`), which removes the fixed cost in those steps; near the
+/// ground it is paid as before.
 pub(crate) const MAX_AIRCRAFT_PER_WORLD: usize = 64;
 
 /// The checked `first_index` and `fleet_size` of a Fleet of `n`: `fleet_size` in

@@ -36,14 +36,23 @@
 //! (`compute_effective_force_and_torque`, the solver's body copy and velocity increment, its
 //! gyroscopic correction, the speed caps, `integrate_linearized`, the writeback with damping, and
 //! `advance_to_final_positions`), in the same order on the same numbers. A run that flies free
-//! gives the bits of one that does not: `tests/rapier_free_flight.rs` flies climb-out, cruise,
-//! descent and touchdown both ways and compares every step, and the golden digest
-//! (`make test-determinism`) did not move.
+//! gives the bits of one that does not: `tests/rapier_free_flight.rs` flies a take-off and climb,
+//! a glide down to a touchdown, a snapshot's restore, the speed cap, non-finite states and the
+//! golden-digest run (with the colliders off while far) both ways and compares every step. (The
+//! golden digest of `make test-determinism` keeps its colliders, never flies free, and did not
+//! move.)
+//!
+//! Two more details keep the bits: the velocities and the pose are written with rapier's
+//! setters, which skip a value equal to the old one, and +0 equals −0, so a value that differs
+//! from the old one only in the sign of a zero is written through a NaN first; and every move is
+//! computed and checked before any is written, so that a step handed back to rapier starts from
+//! untouched bodies.
 //!
 //! What rapier's step would also have done, and what stands in for it:
 //!
 //! - **Collider poses**: each aircraft collider is moved to the body's pose times its offset, as
-//!   rapier does, so that the world's colliders show where the aircraft is.
+//!   rapier does, so that the world's colliders show where the aircraft is (they are off, so
+//!   neither the AGL rays nor the scene's hash see them either way).
 //! - **Change tracking**: the new pose is written with `set_position`, which flags the body as
 //!   moved; the next rapier step then refreshes its colliders from the same pose (the same bits)
 //!   and, since they are off, leaves them out of the broad phase.
