@@ -322,3 +322,37 @@ fn two_aircraft_ten_thousand_steps_in_gusts_give_rapiers_bits() {
     }
     assert!(free > 1000, "only {free} free steps");
 }
+
+/// With two world substeps a step, and a roll under way, the free world still gives rapier's
+/// bits (and flies free in both substeps of every step after the first); a world that keeps its
+/// aircraft colliders (`FarColliders::Keep`, the default) never flies free.
+#[test]
+fn two_substeps_give_rapiers_bits_and_kept_colliders_never_fly_free() {
+    let two = |free_flight| {
+        World::new(WorldConfig {
+            substeps: 2,
+            ..config(free_flight)
+        })
+    };
+    let mut p = Pair {
+        free: two(true),
+        rapier: two(false),
+    };
+    let mut kept = World::default();
+    let trainer = std::sync::Arc::new(presets::trainer());
+    let (id, _) = p.both(|w| {
+        w.spawn_trimmed(trainer.clone(), Vec3::new(0.0, 800.0, 0.0), 0.0, 50.0)
+            .unwrap()
+            .0
+    });
+    kept.spawn_trimmed(trainer.clone(), Vec3::new(0.0, 800.0, 0.0), 0.0, 50.0)
+        .unwrap();
+    p.both(|w| w.flight_mut(id).unwrap().inputs.controls.roll = 0.3);
+    for k in 0..600 {
+        p.step(k);
+        kept.step();
+    }
+    // The first step's first substep takes the new colliders into rapier's broad phase.
+    assert_eq!(p.free.free_substeps(), 2 * 600 - 1);
+    assert_eq!(kept.free_substeps(), 0);
+}

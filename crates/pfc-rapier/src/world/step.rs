@@ -1,6 +1,6 @@
 //! The fixed step and its planner: every aircraft's flight model and landing gear, then one rapier
-//! step, with CCD, solver substeps and far colliders decided per step, then what touched the
-//! ground ([`World::step`]).
+//! step, with CCD, solver substeps, far colliders and free flight (no rapier step at all, see
+//! `free_flight.rs`) decided per step, then what touched the ground ([`World::step`]).
 
 use pfc_core::math::Real;
 use pfc_core::model::Environment;
@@ -42,8 +42,9 @@ impl World {
     }
 
     /// One fixed step: [`WorldConfig::substeps`](crate::world::WorldConfig::substeps) times the
-    /// flight models, then rapier, then (on an authority) each aircraft's contacts
-    /// ([`World::contacts`]).
+    /// flight models, then rapier (or, while no aircraft can reach the scene, the same motion
+    /// without rapier's pipeline: [`WorldConfig::free_flight`](crate::world::WorldConfig::free_flight)),
+    /// then (on an authority) each aircraft's contacts ([`World::contacts`]).
     pub fn step(&mut self) {
         let h = self.integration_parameters.dt;
         for _ in 0..self.config.substeps {
