@@ -42,7 +42,10 @@
 //!   aircraft, an aircraft far from the scene is solved in one substep instead of
 //!   `num_solver_iterations` (those are for contacts); and with [`FarColliders::Disable`] it
 //!   leaves rapier's broad phase altogether. The world sets the aircraft bodies'
-//!   `additional_solver_iterations` itself.
+//!   `additional_solver_iterations` itself. With [`FarColliders::Disable`] in a small fixed
+//!   scene, a step in which no aircraft can reach the scene does not call rapier's pipeline at
+//!   all: the world moves the bodies with rapier's own arithmetic for a body without contacts,
+//!   the same bits ([`WorldConfig::free_flight`], `free_flight.rs`).
 //! - **Weather**: one [`WeatherSource`](pfc_core::wind::WeatherSource) for the whole world, calm
 //!   by default, plus any steady wind of an aircraft's own on top of it
 //!   ([`World::set_aircraft_wind`]).
@@ -73,10 +76,11 @@
 //! | `step.rs` | the fixed step and its planner: CCD, solver substeps, far colliders |
 //! | `agl.rs` | the AGL rays into the scene |
 //! | `agl_cache.rs` | AGL without a ray every tick: a flat top and an obstacle-free square, certified by the last ray |
+//! | `free_flight.rs` | the steps without rapier's pipeline: free bodies moved with rapier's own arithmetic |
 //! | `digest.rs` | [`World::digest`], a hash of a run |
 //!
-//! The children import each other downward only (`config`, `spawn` and `agl_cache` at the
-//! bottom, then `state`, then `agl`, then `aircraft`, then `step`); this file only declares and
+//! The children import each other downward only (`config`, `spawn`, `agl_cache` and
+//! `free_flight` at the bottom, then `state`, then `agl`, then `aircraft`, then `step`); this file only declares and
 //! re-exports them.
 
 mod agl;
@@ -84,6 +88,7 @@ mod agl_cache;
 mod aircraft;
 pub(crate) mod config;
 mod digest;
+mod free_flight;
 pub(crate) mod spawn;
 mod state;
 mod step;
