@@ -324,5 +324,5 @@ def test_the_figures_of_scaling_md() -> None:
     assert (out, back) == (28, 168)
     assert "| 28 |" in doc and "| 168 |" in doc and "| 196, i.e. 16.3 per aircraft-step" in doc
     per_aircraft = len(fleet.snapshot().to_bytes()) / 2048
-    assert round(per_aircraft) == 2458
-    assert "2 458 bytes per" in doc
+    assert round(per_aircraft) == 2462
+    assert "2 462 bytes per" in doc
