@@ -1,5 +1,5 @@
 //! The plugin against pfc-rapier's `World` at 256 aircraft: one physics step of 256 trimmed
-//! trainers (a 16 × 16 grid 100 m apart, 500 m up, over the World's flat ground), per step.
+//! trainers (a 16 × 16 grid 100 m apart, 500 m up, over the World's flat ground, `pfc_bevy::spawn_ground` in the App), per step.
 //! `App::update` is the whole frame of a headless App (`MinimalPlugins`, bevy_rapier3d in
 //! `PostUpdate` with `TimestepMode::Fixed`, `PfcPlugin`): bevy_rapier's sync and writeback
 //! systems, the flight models, one rapier step. `World::step` is the flight models and one rapier
@@ -11,7 +11,7 @@ use bevy::prelude::*;
 use bevy_rapier3d::prelude::*;
 use criterion::{Criterion, criterion_group, criterion_main};
 use pfc_core::math::{Real, Vec3};
-use pfc_rapier::world::{DEFAULT_DT, GROUND_HALF_EXTENT_M, GROUND_HALF_THICKNESS_M};
+use pfc_rapier::world::DEFAULT_DT;
 use pfc_rapier::{World, presets};
 
 const AIRCRAFT: usize = 256;
@@ -44,17 +44,10 @@ fn app() -> App {
         dt: DEFAULT_DT,
         substeps: 1,
     });
-    app.world_mut().spawn((
-        Collider::cuboid(
-            GROUND_HALF_EXTENT_M,
-            GROUND_HALF_THICKNESS_M,
-            GROUND_HALF_EXTENT_M,
-        ),
-        Transform::from_xyz(0.0, -GROUND_HALF_THICKNESS_M, 0.0),
-    ));
     let trainer = std::sync::Arc::new(presets::trainer());
     let world = app.world_mut();
     let mut commands = world.commands();
+    pfc_bevy::spawn_ground(&mut commands);
     for i in 0..AIRCRAFT {
         pfc_bevy::spawn_trimmed(&mut commands, trainer.clone(), position(i), 0.0, 50.0).unwrap();
     }

@@ -33,14 +33,11 @@ use bevy::render::view::screenshot::{Screenshot, save_to_disk};
 use bevy_rapier3d::prelude::*;
 use pfc_bevy::{
     Aircraft, DebugDraw, FlightControls, FlightSignals, PfcDebugPlugin, PfcPlugin, Weather,
-    spawn_aircraft,
+    spawn_aircraft, spawn_ground,
 };
 use pfc_core::aircraft::{Aircraft as Definition, ColliderKind};
 use pfc_core::wind::ConstantWind;
-use pfc_rapier::world::{
-    DEFAULT_DT, GROUND_FRICTION, GROUND_HALF_EXTENT_M, GROUND_HALF_THICKNESS_M, RUNWAY_LENGTH_M,
-    RUNWAY_WIDTH_M, Spawn, gear_height,
-};
+use pfc_rapier::world::{DEFAULT_DT, RUNWAY_LENGTH_M, RUNWAY_WIDTH_M, Spawn, gear_height};
 
 /// How fast a held key moves the throttle, per second (full range in 2 s).
 const THROTTLE_RATE_PER_S: f32 = 0.5;
@@ -137,15 +134,7 @@ fn setup(
 ) {
     // The ground: the World's slab (top at y = 0), and the runway drawn on it from the threshold
     // at the origin toward −Z.
-    commands.spawn((
-        Collider::cuboid(
-            GROUND_HALF_EXTENT_M,
-            GROUND_HALF_THICKNESS_M,
-            GROUND_HALF_EXTENT_M,
-        ),
-        Friction::coefficient(GROUND_FRICTION),
-        Transform::from_xyz(0.0, -GROUND_HALF_THICKNESS_M, 0.0),
-    ));
+    spawn_ground(&mut commands);
     commands.spawn((
         Mesh3d(meshes.add(Plane3d::default().mesh().size(8_000.0, 8_000.0))),
         MeshMaterial3d(materials.add(Color::srgb(0.32, 0.52, 0.25))),

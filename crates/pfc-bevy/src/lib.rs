@@ -108,7 +108,10 @@ pub use components::{Aircraft, FlightControls, FlightSignals, Weather};
 #[cfg(feature = "debug-gizmos")]
 pub use debug::{DebugDraw, PfcDebugPlugin};
 pub use events::{Crash, Touchdown};
-pub use spawn::{spawn_aircraft, spawn_definition, spawn_preset, spawn_trimmed, trimmed_spawn};
+pub use spawn::{
+    on_runway, spawn_aircraft, spawn_definition, spawn_ground, spawn_preset, spawn_trimmed,
+    trimmed_spawn,
+};
 pub use step::{FlightClock, NEAR_SCENE_AGL_M};
 
 /// The flight model for every [`Aircraft`] entity, in bevy_rapier's schedule (see the crate

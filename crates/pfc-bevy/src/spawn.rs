@@ -12,6 +12,12 @@
 //! | the speed cap lifted, one solver substep | the plugin sets the context's integration parameters | see `pfc_rapier::scene::integration_parameters` |
 //!
 //! Keep [`pfc_rapier::world::AIRCRAFT_GROUP`] out of your own colliders' memberships.
+//!
+//! [`spawn_ground`] adds the ground `pfc_rapier::World` flies over (its `Ground::Runway`): a
+//! fixed slab 40 km across with its top at y = 0 and the World's friction, with the runway region
+//! ([`RUNWAY_LENGTH_M`] × [`RUNWAY_WIDTH_M`], from the threshold at the origin along −Z) on it.
+//! The example, the tests and the bench all fly over it, so that their flights compare with the
+//! World's.
 
 use std::sync::Arc;
 
@@ -19,7 +25,10 @@ use bevy::prelude::*;
 use bevy_rapier3d::prelude::*;
 use pfc_core::aircraft::{Aircraft as Definition, AircraftDef, ColliderKind};
 use pfc_core::math::{Real, Vec3 as CoreVec3};
-use pfc_rapier::world::AIRCRAFT_GROUPS;
+use pfc_rapier::world::{
+    AIRCRAFT_GROUPS, GROUND_FRICTION, GROUND_HALF_EXTENT_M, GROUND_HALF_THICKNESS_M,
+    RUNWAY_LENGTH_M, RUNWAY_WIDTH_M,
+};
 use pfc_rapier::{Error, Spawn, Trim, scene, trim};
 
 use crate::components::{Aircraft, FlightControls};
@@ -97,6 +106,30 @@ pub fn trimmed_spawn(
     .controls(t.controls())
     .engine_rpm(t.rpm);
     Ok((spawn, t))
+}
+
+/// Spawn the World's ground (see the [module](self) docs): a fixed cuboid collider of half
+/// extents [`GROUND_HALF_EXTENT_M`] × [`GROUND_HALF_THICKNESS_M`] × [`GROUND_HALF_EXTENT_M`] (m),
+/// its top face at y = 0, friction [`GROUND_FRICTION`]. Returns its entity (add a mesh to it to
+/// draw it).
+pub fn spawn_ground(commands: &mut Commands) -> Entity {
+    commands
+        .spawn((
+            Collider::cuboid(
+                GROUND_HALF_EXTENT_M,
+                GROUND_HALF_THICKNESS_M,
+                GROUND_HALF_EXTENT_M,
+            ),
+            Friction::coefficient(GROUND_FRICTION),
+            Transform::from_xyz(0.0, -GROUND_HALF_THICKNESS_M, 0.0),
+        ))
+        .id()
+}
+
+/// Whether the point `(x, z)` (m, world frame) lies on the runway region of [`spawn_ground`]:
+/// |x| ≤ [`RUNWAY_WIDTH_M`]/2 and −[`RUNWAY_LENGTH_M`] ≤ z ≤ 0.
+pub fn on_runway(x: Real, z: Real) -> bool {
+    x.abs() <= RUNWAY_WIDTH_M / 2.0 && (-RUNWAY_LENGTH_M..=0.0).contains(&z)
 }
 
 /// Insert the aircraft components on `entity` and spawn its colliders as children; returns the

@@ -13,7 +13,6 @@ use bevy_rapier3d::prelude::*;
 use pfc_bevy::{Aircraft, FlightSignals, PfcPlugin};
 use pfc_core::math::{Real, Vec3};
 use pfc_core::signals::Signals;
-use pfc_rapier::world::{GROUND_HALF_EXTENT_M, GROUND_HALF_THICKNESS_M};
 use pfc_rapier::{AircraftId, World, presets};
 
 /// The World's default step, s (120 Hz).
@@ -74,16 +73,11 @@ pub fn app(sched: Sched) -> App {
     app
 }
 
-/// The World's ground slab: top at y = 0, 40 km across.
+/// The World's ground slab (`pfc_bevy::spawn_ground`): top at y = 0, 40 km across.
 pub fn add_ground(app: &mut App) {
-    app.world_mut().spawn((
-        Collider::cuboid(
-            GROUND_HALF_EXTENT_M,
-            GROUND_HALF_THICKNESS_M,
-            GROUND_HALF_EXTENT_M,
-        ),
-        Transform::from_xyz(0.0, -GROUND_HALF_THICKNESS_M, 0.0),
-    ));
+    let world = app.world_mut();
+    pfc_bevy::spawn_ground(&mut world.commands());
+    world.flush();
 }
 
 /// Spawn the preset `name` trimmed at `position` toward `heading_deg` with gust seed `seed`.
