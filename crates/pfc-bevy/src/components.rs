@@ -32,6 +32,9 @@ pub struct Aircraft {
     pub(crate) flight: Option<FlightBody>,
     /// Within [`crate::NEAR_SCENE_AGL_M`] of the ground at the last step's start.
     pub(crate) near: bool,
+    /// Radius of a sphere about the centre of mass that holds every strut ray, m (0 without
+    /// gear).
+    pub(crate) gear_reach: pfc_core::math::Real,
 }
 
 impl Aircraft {
@@ -45,6 +48,7 @@ impl Aircraft {
             collider_handles: Vec::new(),
             flight: None,
             near: true,
+            gear_reach: 0.0,
         }
     }
 

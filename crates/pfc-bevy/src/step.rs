@@ -4,8 +4,9 @@
 //!    one solver substep (`pfc_rapier::scene::integration_parameters` says why).
 //! 2. [`apply_flight_models`], after bevy_rapier's `SyncBackend` (so new bodies exist in its
 //!    rigid-body set) and before its `StepSimulation`: for each aircraft, the AGL ray, the flight
-//!    model (`FlightBody::apply`), the landing gear; a new aircraft first gets its flight model
-//!    and its mass computed.
+//!    model (`FlightBody::apply`), the landing gear (its strut rays skipped, as
+//!    `pfc_rapier::World` skips them, when no scene collider's box comes near them); a new
+//!    aircraft first gets its flight model and its mass computed.
 //! 3. bevy_rapier steps the simulation.
 //! 4. [`observe_contacts`], after `StepSimulation`: touchdown and crash from rapier's narrow
 //!    phase, [`Touchdown`]/[`Crash`] messages, and the [`FlightSignals`] of the step.
@@ -24,8 +25,9 @@ use bevy_rapier3d::plugin::context::{
     DefaultRapierContext, RapierContextColliders, RapierContextSimulation, RapierRigidBodySet,
 };
 use bevy_rapier3d::prelude::*;
+use bevy_rapier3d::parry::bounding_volume::BoundingVolume;
 use bevy_rapier3d::rapier::prelude::{
-    ColliderHandle, ColliderSet, NarrowPhase, Ray, RigidBodyHandle, RigidBodySet, Vector,
+    Aabb, ColliderHandle, ColliderSet, NarrowPhase, Ray, RigidBodyHandle, RigidBodySet, Vector,
 };
 use pfc_core::math::{Real, Vec3 as CoreVec3, is_finite_vec};
 use pfc_core::model::Environment;
@@ -42,6 +44,10 @@ use crate::events::{Crash, Touchdown};
 /// at the guards' 600 m/s clamp at 60 Hz (10 m), rounded up. Higher up nothing can touch within
 /// the step, and one substep keeps level flight level.
 pub const NEAR_SCENE_AGL_M: Real = 20.0;
+
+/// Extra room around the sphere of an aircraft's strut rays before they are skipped, m: as
+/// pfc_rapier::World's, far more than the rounding of the centre of mass and the rays' ends.
+const GEAR_MARGIN_M: Real = 0.1;
 
 /// The plugin's clock and step bookkeeping.
 #[derive(Resource, Debug, Default)]
@@ -99,13 +105,19 @@ pub fn apply_flight_models(
         ),
         With<DefaultRapierContext>,
     >,
-    mut aircraft: Query<(Entity, &mut Aircraft, &FlightControls)>,
+    mut aircraft: Query<(
+        Entity,
+        &mut Aircraft,
+        &FlightControls,
+        Option<&RapierRigidBodyHandle>,
+    )>,
     new_colliders: Query<(), Added<RapierColliderHandle>>,
     mut weather: ResMut<Weather>,
     mut clock: ResMut<FlightClock>,
     mode: Res<TimestepMode>,
     time: Res<Time>,
     mut scene_list: Local<Vec<ColliderHandle>>,
+    mut scene_boxes: Local<Vec<Aabb>>,
 ) {
     clock.current_dt = None;
     let dt = match step_dt(&mode, &time) {
@@ -141,7 +153,9 @@ pub fn apply_flight_models(
             .map(|(h, _)| h)
             .take(AGL_BRUTE_FORCE_MAX_COLLIDERS + 1),
     );
+    scene_boxes.clear();
     let rays = if scene_list.len() <= AGL_BRUTE_FORCE_MAX_COLLIDERS {
+        scene_boxes.extend(scene_list.iter().map(|h| scene[*h].compute_aabb()));
         Rays::List(&scene_list)
     } else if clock.steps > 0 && new_colliders.is_empty() {
         Rays::QueryPipeline
@@ -150,8 +164,13 @@ pub fn apply_flight_models(
     };
     let mut flown = 0;
     let mut any_near = false;
-    for (entity, mut a, controls) in &mut aircraft {
-        let Some(&handle) = set.entity2body().get(&entity) else {
+    for (entity, mut a, controls, body_handle) in &mut aircraft {
+        // The entity's own handle component (no hashing); bevy_rapier's map in the frame that
+        // created the body, before its commands inserted the component.
+        let Some(handle) = body_handle
+            .map(|h| h.0)
+            .or_else(|| set.entity2body().get(&entity).copied())
+        else {
             continue;
         };
         let a = &mut *a;
@@ -184,7 +203,17 @@ pub fn apply_flight_models(
             agl,
         };
         flight.apply(bodies, &mut env, dt);
+        // A strut ray can only hit a scene collider whose box meets the sphere that holds every
+        // strut ray (pfc_rapier::World skips them the same way): in a small scene with none,
+        // the wheels are in the air without a ray.
+        let gear_clear = matches!(rays, Rays::List(_)) && {
+            let r = a.gear_reach + GEAR_MARGIN_M;
+            let c = bodies[handle].center_of_mass();
+            let sphere = Aabb::new(c - Vector::splat(r), c + Vector::splat(r));
+            !scene_boxes.iter().any(|b| b.intersects(&sphere))
+        };
         match rays {
+            _ if gear_clear => flight.gear_in_the_air(),
             Rays::List(list) => flight.apply_gear_with(bodies, scene, dt, |_, ray, max| {
                 list.iter()
                     .filter_map(|h| {
@@ -269,6 +298,15 @@ fn start_flight(
         .iter()
         .filter_map(|e| colliders.entity2collider().get(e).copied())
         .collect();
+    let def = a.definition().def();
+    let [cx, cy, cz] = def.center_of_mass;
+    let com = CoreVec3::new(cx, cy, cz);
+    a.gear_reach = a
+        .definition()
+        .wheels()
+        .iter()
+        .map(|w| (w.strut_top() - com).norm() + w.ray_length())
+        .fold(0.0, Real::max);
     a.flight = Some(flight);
 }
 

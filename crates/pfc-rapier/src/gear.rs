@@ -49,9 +49,10 @@ impl FlightBody {
     }
 
     /// What [`FlightBody::apply_gear_with`] does when no strut ray can hit anything: every wheel
-    /// out of contact ([`WheelState::default`]), no force. The world calls it for an aircraft
-    /// whose strut rays are clear of every scene collider's box, instead of casting them.
-    pub(crate) fn gear_in_the_air(&mut self) {
+    /// out of contact ([`WheelState::default`]), no force. The world (and pfc-bevy's plugin)
+    /// calls it for an aircraft whose strut rays are clear of every scene collider's box,
+    /// instead of casting them.
+    pub fn gear_in_the_air(&mut self) {
         let n = self.aircraft.wheels().len();
         self.gear.clear();
         self.gear.resize(n, WheelState::default());
