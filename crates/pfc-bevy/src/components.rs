@@ -72,8 +72,9 @@ impl Aircraft {
         self.flight.as_mut()
     }
 
-    /// The entities of the aircraft's colliders, in the definition's order (children of the
-    /// aircraft entity).
+    /// The entities that carry the aircraft's colliders: the aircraft entity itself, with one
+    /// compound collider, when the definition's colliders share one friction and restitution;
+    /// else one child entity per collider, in the definition's order (see [`crate::spawn`]).
     pub fn collider_entities(&self) -> &[Entity] {
         &self.collider_entities
     }

@@ -39,7 +39,7 @@
 //! | [`Aircraft`] | the definition (from a preset name, an `AircraftDef`, or a `.aircraft.toml` asset) and the flight model |
 //! | [`FlightControls`] | the core's inputs, read at every physics step |
 //! | [`FlightSignals`] | the instruments, written at every physics step |
-//! | bevy_rapier components | [`spawn_aircraft`]'s rigid body, massless child colliders, mass properties, no sleeping |
+//! | bevy_rapier components | [`spawn_aircraft`]'s rigid body, massless colliders (one compound collider on the entity itself where the definition's share one material), mass properties, no sleeping |
 //!
 //! Resources and messages: [`Weather`] (any `WeatherSource`, calm by default), [`FlightClock`]
 //! (simulation time), [`Touchdown`] and [`Crash`] (from `pfc_core::contact`), and

@@ -5,7 +5,7 @@
 //! |---|---|---|
 //! | a dynamic rigid body at the spawn's pose and velocities | `RigidBody::Dynamic`, `Transform`, `Velocity` | |
 //! | the definition's mass, centre of mass and principal inertia | `AdditionalMassProperties` | colliders of default density would make a 5.9 kg trainer |
-//! | massless colliders, one child entity each, in the definition's order | `Collider`, `ColliderMassProperties` of no mass, friction and restitution combined by `Min` | the body's mass is exactly the definition's |
+//! | massless colliders: one compound `Collider` of all the definition's shapes on the aircraft entity itself when they share one friction and restitution (the trainer, the twin), else one child entity each (the glider), in the definition's order | `Collider`, `ColliderMassProperties` of no mass, friction and restitution combined by `Min` | the body's mass is exactly the definition's; a collider on the body entity costs bevy_rapier no child transform to propagate and no offset to re-sync at every step (about 1.3k instructions per aircraft-step) |
 //! | the mass computed before the first step | the plugin calls rapier's `recompute_mass_properties_from_colliders` when it builds the flight model | impulses before the first step would be lost |
 //! | no sleeping | `Sleeping::disabled()` | a sleeping body ignores impulses |
 //! | the aircraft collision group | `CollisionGroups`/`SolverGroups` of `pfc_rapier::world::AIRCRAFT_GROUPS` | aircraft never collide with each other; AGL and wheel rays ignore them |
@@ -23,7 +23,7 @@ use std::sync::Arc;
 
 use bevy::prelude::*;
 use bevy_rapier3d::prelude::*;
-use pfc_core::aircraft::{Aircraft as Definition, AircraftDef, ColliderKind};
+use pfc_core::aircraft::{Aircraft as Definition, AircraftDef, ColliderDef, ColliderKind};
 use pfc_core::math::{Real, Vec3 as CoreVec3};
 use pfc_rapier::world::{
     AIRCRAFT_GROUPS, GROUND_FRICTION, GROUND_HALF_EXTENT_M, GROUND_HALF_THICKNESS_M,
@@ -35,7 +35,7 @@ use crate::components::{Aircraft, FlightControls};
 use crate::convert::{to_bevy_quat, to_bevy_vec};
 
 /// Spawn an aircraft entity of `definition` where `spawn` starts it (see the [module](self)
-/// docs), with its colliders as children. Returns the aircraft entity; it flies from the next
+/// docs), with its colliders. Returns the aircraft entity; it flies from the next
 /// physics step on.
 pub fn spawn_aircraft(
     commands: &mut Commands,
@@ -132,8 +132,8 @@ pub fn on_runway(x: Real, z: Real) -> bool {
     x.abs() <= RUNWAY_WIDTH_M / 2.0 && (-RUNWAY_LENGTH_M..=0.0).contains(&z)
 }
 
-/// Insert the aircraft components on `entity` and spawn its colliders as children; returns the
-/// collider entities in the definition's order.
+/// Insert the aircraft components on `entity` and its colliders (see the module docs); returns
+/// the collider entities.
 pub(crate) fn insert_aircraft(
     commands: &mut Commands,
     entity: Entity,
@@ -154,45 +154,75 @@ pub(crate) fn insert_aircraft(
         Group::from_bits_truncate(AIRCRAFT_GROUPS.filter.bits()),
     );
     let solver = SolverGroups::new(groups.memberships, groups.filters);
-    let mut children = Vec::with_capacity(def.colliders.len());
-    for c in &def.colliders {
-        let shape = match c.kind {
-            ColliderKind::Cuboid => {
-                let [x, y, z] = c.half_extents;
-                Collider::cuboid(x, y, z)
-            }
-            ColliderKind::Ball => Collider::ball(c.radius),
-            ColliderKind::Capsule => Collider::capsule_z(c.half_height, c.radius),
-        };
+    let shape = |c: &ColliderDef| match c.kind {
+        ColliderKind::Cuboid => {
+            let [x, y, z] = c.half_extents;
+            Collider::cuboid(x, y, z)
+        }
+        ColliderKind::Ball => Collider::ball(c.radius),
+        ColliderKind::Capsule => Collider::capsule_z(c.half_height, c.radius),
+    };
+    let offset = |c: &ColliderDef| {
         let [ox, oy, oz] = c.position;
-        let offset = Vec3::new(ox, oy, oz);
-        let child = commands
-            .spawn((
-                shape,
-                Transform::from_translation(offset),
-                // No mass, its centre at the body origin: the body's mass properties stay exactly
-                // the definition's (see pfc_rapier::scene's `massless_at`).
-                ColliderMassProperties::MassProperties(MassProperties {
-                    local_center_of_mass: -offset,
-                    ..Default::default()
-                }),
-                Friction {
-                    coefficient: c.friction,
-                    combine_rule: CoefficientCombineRule::Min,
-                },
-                Restitution {
-                    coefficient: c.restitution,
-                    combine_rule: CoefficientCombineRule::Min,
-                },
-                groups,
-                solver,
-                ChildOf(entity),
-            ))
-            .id();
-        children.push(child);
+        Vec3::new(ox, oy, oz)
+    };
+    let material = |c: &ColliderDef| {
+        (
+            Friction {
+                coefficient: c.friction,
+                combine_rule: CoefficientCombineRule::Min,
+            },
+            Restitution {
+                coefficient: c.restitution,
+                combine_rule: CoefficientCombineRule::Min,
+            },
+        )
+    };
+    let one_material = def.colliders.windows(2).all(|w| {
+        (w[0].friction, w[0].restitution) == (w[1].friction, w[1].restitution)
+    });
+    let mut colliders = Vec::with_capacity(def.colliders.len());
+    if let (true, Some(first)) = (one_material, def.colliders.first()) {
+        // One compound collider on the body entity itself: bevy_rapier then has no child
+        // transforms to propagate and no collider offsets to re-sync each step (see the module
+        // docs).
+        let shapes = def
+            .colliders
+            .iter()
+            .map(|c| (offset(c), Quat::IDENTITY, shape(c)))
+            .collect();
+        commands.entity(entity).insert((
+            Collider::compound(shapes),
+            ColliderMassProperties::MassProperties(MassProperties::default()),
+            material(first),
+            groups,
+            solver,
+        ));
+        colliders.push(entity);
+    } else {
+        for c in &def.colliders {
+            let offset = offset(c);
+            let child = commands
+                .spawn((
+                    shape(c),
+                    Transform::from_translation(offset),
+                    // No mass, its centre at the body origin: the body's mass properties stay
+                    // exactly the definition's (see pfc_rapier::scene's `massless_at`).
+                    ColliderMassProperties::MassProperties(MassProperties {
+                        local_center_of_mass: -offset,
+                        ..Default::default()
+                    }),
+                    material(c),
+                    groups,
+                    solver,
+                    ChildOf(entity),
+                ))
+                .id();
+            colliders.push(child);
+        }
     }
     let mut aircraft = Aircraft::new(definition, *spawn);
-    aircraft.collider_entities = children.clone();
+    aircraft.collider_entities = colliders.clone();
     commands.entity(entity).insert((
         aircraft,
         FlightControls(spawn.inputs),
@@ -211,5 +241,5 @@ pub(crate) fn insert_aircraft(
         // rapier's own CCD against fixed colliders stays; bullet CCD off, as in pfc-rapier.
         Ccd::disabled(),
     ));
-    children
+    colliders
 }
