@@ -31,6 +31,7 @@ use bevy_rapier3d::rapier::prelude::{
 };
 use pfc_core::math::{Real, Vec3 as CoreVec3, is_finite_vec};
 use pfc_core::model::Environment;
+use pfc_core::signals::Signals;
 use pfc_rapier::agl::{agl_filter, height_above_ground};
 use pfc_rapier::scene::{CONTACT_SOLVER_ITERATIONS, FLIGHT_SOLVER_ITERATIONS};
 use pfc_rapier::world::{AGL_BRUTE_FORCE_MAX_COLLIDERS, MAX_AGL_M};
@@ -359,6 +360,20 @@ fn cast_down(
     }
 }
 
+/// `*to = from.clone()` without allocating: `Signals`' derived `clone_from` would allocate its
+/// two per-engine vectors anew at every step of every aircraft; this reuses `to`'s.
+fn copy_signals(to: &mut Signals, from: &Signals) {
+    let mut rpm = std::mem::take(&mut to.engine_rpm);
+    let mut angle = std::mem::take(&mut to.propeller_angle_deg);
+    rpm.clone_from(&from.engine_rpm);
+    angle.clone_from(&from.propeller_angle_deg);
+    *to = Signals {
+        engine_rpm: rpm,
+        propeller_angle_deg: angle,
+        ..*from
+    };
+}
+
 /// After bevy_rapier's step: contacts, touchdown and crash messages, signals (see the
 /// [module](self) docs).
 pub fn observe_contacts(
@@ -386,7 +401,7 @@ pub fn observe_contacts(
         // Airborne, far from the ground, no wheel on it: nothing could have touched in this step
         // (pfc_rapier::World skips these too). The signals are still the step's.
         if !a.near && flight.contacts().airborne() && !flight.gear().iter().any(|w| w.contact) {
-            signals.0.clone_from(flight.signals());
+            copy_signals(&mut signals.0, flight.signals());
             continue;
         }
         let before = (flight.contacts().touchdown, flight.contacts().crash);
@@ -404,7 +419,7 @@ pub fn observe_contacts(
         if let (None, Some(crash)) = (before.1, report.crash) {
             crashes.write(Crash { entity, crash });
         }
-        signals.0.clone_from(flight.signals());
+        copy_signals(&mut signals.0, flight.signals());
     }
     clock.time_s += f64::from(dt);
     clock.steps += 1;
