@@ -204,9 +204,10 @@ bevy-checks:
 	cd $(BEVY_DIR) && $(BEVY_CARGO) clippy $(BEVY_FLAGS) --example bevy_fly --features render -- -D warnings
 
 ## bench-bevy: the plugin against pfc-rapier's World at 256 aircraft (numbers in docs/benchmarks.md).
-## BEVY_BENCH_PROFILE=dev (the default) reuses test-bevy's build, as the recorded numbers did;
-## BEVY_BENCH_PROFILE=bench builds Bevy once more in release.
-BEVY_BENCH_PROFILE ?= dev
+## BEVY_BENCH_PROFILE=bench (the default, as the recorded numbers) builds Bevy once more in release
+## (6 min of wall time on the shared 2 cores, into target/bevy/release); BEVY_BENCH_PROFILE=dev
+## reuses test-bevy's build.
+BEVY_BENCH_PROFILE ?= bench
 bench-bevy:
 	cd $(BEVY_DIR) && $(BEVY_CARGO) bench $(BEVY_FLAGS) --profile $(BEVY_BENCH_PROFILE) --bench plugin_bench -- --warm-up-time 1 --measurement-time 5
 
