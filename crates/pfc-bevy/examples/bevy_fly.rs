@@ -6,6 +6,8 @@
 //! preset name (`glider`, `twin`). `-- --screenshot docs/bevy.png --seconds 4` saves one frame
 //! after 4 s of flight and exits (`make bevy-screenshot`).
 //!
+//! The keys go through `pfc_bevy::keys` (the headless circuit test flies through it too):
+//!
 //! | input | keyboard | gamepad |
 //! |---|---|---|
 //! | pitch (nose up / down) | ↓ / ↑ | left stick Y |
@@ -31,6 +33,7 @@ use bevy::prelude::*;
 use bevy::render::view::Tonemapping;
 use bevy::render::view::screenshot::{Screenshot, save_to_disk};
 use bevy_rapier3d::prelude::*;
+use pfc_bevy::keys::Keys;
 use pfc_bevy::{
     Aircraft, DebugDraw, FlightControls, FlightSignals, PfcDebugPlugin, PfcPlugin, Weather,
     spawn_aircraft, spawn_ground,
@@ -39,10 +42,6 @@ use pfc_core::aircraft::{Aircraft as Definition, ColliderKind};
 use pfc_core::wind::ConstantWind;
 use pfc_rapier::world::{DEFAULT_DT, RUNWAY_LENGTH_M, RUNWAY_WIDTH_M, Spawn, gear_height};
 
-/// How fast a held key moves the throttle, per second (full range in 2 s).
-const THROTTLE_RATE_PER_S: f32 = 0.5;
-/// One press of the flap keys moves the lever this much (4 steps from up to full).
-const FLAP_STEP: f32 = 0.25;
 /// The wind of the wind toggle: 5 m/s from the west (toward +X), m/s.
 const WIND_MS: f32 = 5.0;
 /// The chase camera: this far behind and above the aircraft, m.
@@ -256,47 +255,48 @@ fn panel_mesh(def: &Definition) -> Mesh {
     .with_inserted_indices(Indices::U32(indices))
 }
 
-/// Keyboard and gamepad into the aircraft's FlightControls.
+/// Keyboard and gamepad into the aircraft's FlightControls: the keys through `pfc_bevy::keys`
+/// (what the headless circuit test presses too), a gamepad's sticks over them.
 fn controls(
     keys: Res<ButtonInput<KeyCode>>,
     gamepads: Query<&Gamepad>,
     time: Res<Time>,
     mut planes: Query<&mut FlightControls, With<Aircraft>>,
 ) {
-    let axis =
-        |neg: KeyCode, pos: KeyCode| (keys.pressed(pos) as i32 - keys.pressed(neg) as i32) as f32;
-    let dt = time.delta_secs();
-    for mut c in &mut planes {
-        let c = &mut c.0.controls;
-        c.pitch = axis(KeyCode::ArrowUp, KeyCode::ArrowDown);
-        c.roll = axis(KeyCode::ArrowLeft, KeyCode::ArrowRight);
-        c.yaw = axis(KeyCode::KeyA, KeyCode::KeyD);
-        let mut throttle = axis(KeyCode::KeyS, KeyCode::KeyW);
-        let mut brake = keys.pressed(KeyCode::KeyB) as i32 as f32;
-        let mut flaps =
-            keys.just_pressed(KeyCode::KeyF) as i32 - keys.just_pressed(KeyCode::KeyR) as i32;
-        for g in &gamepads {
-            let stick = g.left_stick();
-            if stick.length() > 0.1 {
-                c.pitch = -stick.y;
-                c.roll = stick.x;
-            }
-            let yaw = g.get(GamepadAxis::RightStickX).unwrap_or(0.0);
-            if yaw.abs() > 0.1 {
-                c.yaw = yaw;
-            }
-            throttle += g.get(GamepadButton::RightTrigger2).unwrap_or(0.0)
-                - g.get(GamepadButton::LeftTrigger2).unwrap_or(0.0);
-            if g.pressed(GamepadButton::South) {
-                brake = 1.0;
-            }
-            flaps += g.just_pressed(GamepadButton::North) as i32
-                - g.just_pressed(GamepadButton::West) as i32;
+    let held = Keys {
+        nose_up: keys.pressed(KeyCode::ArrowDown),
+        nose_down: keys.pressed(KeyCode::ArrowUp),
+        roll_left: keys.pressed(KeyCode::ArrowLeft),
+        roll_right: keys.pressed(KeyCode::ArrowRight),
+        yaw_left: keys.pressed(KeyCode::KeyA),
+        yaw_right: keys.pressed(KeyCode::KeyD),
+        throttle_up: keys.pressed(KeyCode::KeyW),
+        throttle_down: keys.pressed(KeyCode::KeyS),
+        flaps_down: keys.just_pressed(KeyCode::KeyF),
+        flaps_up: keys.just_pressed(KeyCode::KeyR),
+        brakes: keys.pressed(KeyCode::KeyB),
+    };
+    let mut input = held.input();
+    for g in &gamepads {
+        let stick = g.left_stick();
+        if stick.length() > 0.1 {
+            input.pitch = -stick.y;
+            input.roll = stick.x;
         }
-        c.throttle = (c.throttle + throttle * THROTTLE_RATE_PER_S * dt).clamp(0.0, 1.0);
-        c.flaps = (c.flaps + flaps as f32 * FLAP_STEP).clamp(0.0, 1.0);
-        c.brake_left = brake;
-        c.brake_right = brake;
+        let yaw = g.get(GamepadAxis::RightStickX).unwrap_or(0.0);
+        if yaw.abs() > 0.1 {
+            input.yaw = yaw;
+        }
+        input.throttle_rate += g.get(GamepadButton::RightTrigger2).unwrap_or(0.0)
+            - g.get(GamepadButton::LeftTrigger2).unwrap_or(0.0);
+        if g.pressed(GamepadButton::South) {
+            input.brake = 1.0;
+        }
+        input.flap_steps += g.just_pressed(GamepadButton::North) as i32
+            - g.just_pressed(GamepadButton::West) as i32;
+    }
+    for mut c in &mut planes {
+        input.apply(time.delta_secs(), &mut c.0.controls);
     }
 }
 

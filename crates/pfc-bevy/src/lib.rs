@@ -50,6 +50,9 @@
 //! `pfc_core::aircraft::Aircraft`; an [`AircraftFromAsset`] entity waits for a
 //! `.aircraft.toml` asset ([`asset`]).
 //!
+//! [`keys`] is what the `bevy_fly` example's keyboard does to [`FlightControls`], as plain data,
+//! so that a scripted pilot (the headless circuit test) presses the same keys a person does.
+//!
 //! ## Scope and limits
 //!
 //! - Only the default rapier context (`DefaultRapierContext`) is flown.
@@ -93,6 +96,7 @@ pub mod convert;
 #[cfg(feature = "debug-gizmos")]
 pub mod debug;
 pub mod events;
+pub mod keys;
 pub mod spawn;
 pub mod step;
 
