@@ -178,9 +178,10 @@ pub(crate) fn insert_aircraft(
             },
         )
     };
-    let one_material = def.colliders.windows(2).all(|w| {
-        (w[0].friction, w[0].restitution) == (w[1].friction, w[1].restitution)
-    });
+    let one_material = def
+        .colliders
+        .windows(2)
+        .all(|w| (w[0].friction, w[0].restitution) == (w[1].friction, w[1].restitution));
     let mut colliders = Vec::with_capacity(def.colliders.len());
     if let (true, Some(first)) = (one_material, def.colliders.first()) {
         // One compound collider on the body entity itself: bevy_rapier then has no child

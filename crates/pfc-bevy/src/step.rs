@@ -21,11 +21,11 @@
 //! (the velocity change is the same, the positions differ slightly): prefer `substeps: 1`.
 
 use bevy::prelude::*;
+use bevy_rapier3d::parry::bounding_volume::BoundingVolume;
 use bevy_rapier3d::plugin::context::{
     DefaultRapierContext, RapierContextColliders, RapierContextSimulation, RapierRigidBodySet,
 };
 use bevy_rapier3d::prelude::*;
-use bevy_rapier3d::parry::bounding_volume::BoundingVolume;
 use bevy_rapier3d::rapier::prelude::{
     Aabb, ColliderHandle, ColliderSet, NarrowPhase, Ray, RigidBodyHandle, RigidBodySet, Vector,
 };
