@@ -20,8 +20,8 @@ use pfc_rapier::{FlightBody, Spawn};
 /// The flight model ([`FlightBody`]) needs the rapier handle of the entity's rigid body, which
 /// bevy_rapier assigns when it inserts the body in its physics step; so [`Aircraft::flight`] is
 /// `None` until the first physics step that sees the body, and then the plugin builds it from
-/// [`Aircraft::spawn`] (engines at the spawn's RPM, its inputs and gust seed), exactly as
-/// `pfc_rapier::World::spawn` does.
+/// [`Aircraft::spawn`] (engines at the spawn's RPM, its inputs, its gust seed or else a default
+/// one from [`GustSeeds`]), exactly as `pfc_rapier::World::spawn` does.
 #[derive(Component)]
 #[require(FlightControls, FlightSignals)]
 pub struct Aircraft {
@@ -35,6 +35,9 @@ pub struct Aircraft {
     /// Radius of a sphere about the centre of mass that holds every strut ray, m (0 without
     /// gear).
     pub(crate) gear_reach: pfc_core::math::Real,
+    /// The gust seed its flight model got (the spawn's, or [`GustSeeds`]' next), kept for a body
+    /// bevy_rapier re-creates, rad.
+    pub(crate) gust_seed: Option<pfc_core::math::Real>,
 }
 
 impl Aircraft {
@@ -49,6 +52,7 @@ impl Aircraft {
             flight: None,
             near: true,
             gear_reach: 0.0,
+            gust_seed: None,
         }
     }
 
@@ -91,6 +95,41 @@ pub struct FlightControls(pub Inputs);
 /// Zero until the first physics step.
 #[derive(Component, Clone, Debug, Default, PartialEq)]
 pub struct FlightSignals(pub Signals);
+
+/// Where the default gust seeds come from. An aircraft whose [`Spawn`] gives no gust seed gets
+/// `pfc_rapier::world::default_gust_seed(seed, n)` (rad, in [0, 2π)) for the n-th such aircraft
+/// the plugin starts in this App, counting from 0 in the order it first flies them (aircraft
+/// spawned in the same frame: in the order of Bevy's query, the spawn order for aircraft built
+/// alike): the seeds `pfc_rapier::World` gives its slots 0, 1, 2... So aircraft spawned alike do not
+/// all fly the same gusts, and the same sequence of spawns flies the same gusts again. A body
+/// that bevy_rapier re-creates keeps its aircraft's seed.
+#[derive(Resource, Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct GustSeeds {
+    /// The seed the defaults are mixed from (`pfc_rapier::WorldConfig::seed`'s role); 0 by
+    /// default.
+    pub seed: u64,
+    /// Default seeds handed out so far.
+    pub(crate) next: u32,
+}
+
+impl GustSeeds {
+    /// Default seeds mixed from `seed`.
+    pub fn new(seed: u64) -> Self {
+        Self { seed, next: 0 }
+    }
+
+    /// Default seeds handed out so far.
+    pub fn handed_out(&self) -> u32 {
+        self.next
+    }
+
+    /// The next default seed, rad.
+    pub(crate) fn take(&mut self) -> pfc_core::math::Real {
+        let s = pfc_rapier::world::default_gust_seed(self.seed, self.next);
+        self.next += 1;
+        s
+    }
+}
 
 /// The weather every aircraft flies in: any [`WeatherSource`] (calm by default). The core samples
 /// it at 2 Hz per aircraft and adds its gusts.

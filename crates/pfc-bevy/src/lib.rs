@@ -42,7 +42,8 @@
 //! | bevy_rapier components | [`spawn_aircraft`]'s rigid body, massless colliders (one compound collider on the entity itself where the definition's share one material), mass properties, no sleeping |
 //!
 //! Resources and messages: [`Weather`] (any `WeatherSource`, calm by default), [`FlightClock`]
-//! (simulation time), [`Touchdown`] and [`Crash`] (from `pfc_core::contact`), and
+//! (simulation time), [`GustSeeds`] (each aircraft's default gust seed, as `pfc_rapier::World`
+//! seeds its slots), [`Touchdown`] and [`Crash`] (from `pfc_core::contact`), and
 //! [`AircraftLoadFailed`] for a definition file that did not load.
 //!
 //! Definitions: [`spawn_preset`] takes a preset name, [`spawn_definition`] an `AircraftDef`
@@ -108,7 +109,7 @@ use bevy::prelude::*;
 use bevy_rapier3d::prelude::PhysicsSet;
 
 pub use asset::{AircraftAsset, AircraftFromAsset, AircraftLoadFailed, AircraftLoader};
-pub use components::{Aircraft, FlightControls, FlightSignals, Weather};
+pub use components::{Aircraft, FlightControls, FlightSignals, GustSeeds, Weather};
 #[cfg(feature = "debug-gizmos")]
 pub use debug::{DebugDraw, PfcDebugPlugin};
 pub use events::{Crash, Touchdown};
@@ -151,6 +152,7 @@ impl Plugin for PfcPlugin {
     fn build(&self, app: &mut App) {
         app.init_resource::<Weather>()
             .init_resource::<FlightClock>()
+            .init_resource::<GustSeeds>()
             .add_message::<Touchdown>()
             .add_message::<Crash>()
             .add_message::<AircraftLoadFailed>();

@@ -37,7 +37,7 @@ use pfc_rapier::scene::{CONTACT_SOLVER_ITERATIONS, FLIGHT_SOLVER_ITERATIONS};
 use pfc_rapier::world::{AGL_BRUTE_FORCE_MAX_COLLIDERS, MAX_AGL_M};
 use pfc_rapier::{FlightBody, ImpulseMode, convert};
 
-use crate::components::{Aircraft, FlightControls, FlightSignals, Weather};
+use crate::components::{Aircraft, FlightControls, FlightSignals, GustSeeds, Weather};
 use crate::events::{Crash, Touchdown};
 
 /// Height above the scene within which an aircraft gets rapier's contact substeps back
@@ -115,6 +115,7 @@ pub fn apply_flight_models(
     new_colliders: Query<(), Added<RapierColliderHandle>>,
     mut weather: ResMut<Weather>,
     mut clock: ResMut<FlightClock>,
+    mut seeds: ResMut<GustSeeds>,
     mode: Res<TimestepMode>,
     time: Res<Time>,
     mut scene_list: Local<Vec<ColliderHandle>>,
@@ -176,7 +177,7 @@ pub fn apply_flight_models(
         };
         let a = &mut *a;
         if a.flight.as_ref().map(FlightBody::handle) != Some(handle) {
-            start_flight(a, handle, set, colliders);
+            start_flight(a, handle, set, colliders, &mut seeds);
         }
         let Some(flight) = a.flight.as_mut() else {
             continue;
@@ -275,13 +276,13 @@ fn start_flight(
     handle: RigidBodyHandle,
     set: &mut RapierRigidBodySet,
     colliders: &RapierContextColliders,
+    seeds: &mut GustSeeds,
 ) {
     let spawn = *a.spawn();
-    let mut flight = FlightBody::with_gust_seed(
-        handle,
-        a.definition().clone(),
-        spawn.gust_seed.unwrap_or(0.0),
-    );
+    let seed = *a
+        .gust_seed
+        .get_or_insert_with(|| spawn.gust_seed.unwrap_or_else(|| seeds.take()));
+    let mut flight = FlightBody::with_gust_seed(handle, a.definition().clone(), seed);
     // Summed impulses, as pfc-rapier's World flies by default: one linear and one angular
     // impulse a tick instead of one per panel, engine and drag (the same physics to float
     // rounding, fewer calls into rapier). `Aircraft::flight_mut` can switch an aircraft back to

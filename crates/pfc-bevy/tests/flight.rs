@@ -321,3 +321,45 @@ fn presets_and_definitions_by_name_and_with_errors() {
     assert!(flying(&app, glider));
     assert_eq!(body_count(&mut app), 1);
 }
+
+/// Aircraft spawned without a gust seed get the seeds pfc_rapier::World gives its first slots
+/// (`default_gust_seed(0, n)` for the n-th, bit for bit, three different phases), in spawn order;
+/// a spawn's own seed is kept and takes no default.
+#[test]
+fn default_gust_seeds_differ_per_aircraft_as_the_worlds() {
+    let mut w = pfc_rapier::World::default();
+    let mut app = app(Sched::PostUpdate);
+    let trainer = std::sync::Arc::new(pfc_rapier::presets::trainer());
+    let (mut world_seeds, mut entities) = (Vec::new(), Vec::new());
+    for k in 0..3 {
+        let at = Vec3::new(k as Real * 100.0, 500.0, 0.0);
+        let (id, _) = w
+            .spawn_trimmed(trainer.clone(), at, 0.0, AIRSPEED_MS)
+            .unwrap();
+        world_seeds.push(w.flight(id).unwrap().state().wind.gust_seed);
+        let world = app.world_mut();
+        let mut commands = world.commands();
+        let (e, _) =
+            pfc_bevy::spawn_trimmed(&mut commands, trainer.clone(), at, 0.0, AIRSPEED_MS).unwrap();
+        world.flush();
+        entities.push(e);
+    }
+    let own = spawn_trimmed(&mut app, "trainer", Vec3::new(0.0, 600.0, 0.0), 0.0, 1.5);
+    app.update();
+    let seed = |e| {
+        let a = app.world().get::<pfc_bevy::Aircraft>(e).unwrap();
+        a.flight().unwrap().state().wind.gust_seed
+    };
+    let seeds: Vec<Real> = entities.iter().map(|e| seed(*e)).collect();
+    let expected: Vec<Real> = (0..3)
+        .map(|n| pfc_rapier::world::default_gust_seed(0, n))
+        .collect();
+    assert_eq!(seeds, expected);
+    assert_eq!(seeds, world_seeds);
+    assert!(seeds[0] != seeds[1] && seeds[1] != seeds[2] && seeds[0] != seeds[2]);
+    assert_eq!(seed(own), 1.5);
+    assert_eq!(
+        app.world().resource::<pfc_bevy::GustSeeds>().handed_out(),
+        3
+    );
+}
