@@ -5,7 +5,9 @@
 //! plugin is present.
 
 use bevy::prelude::*;
-use bevy_rapier3d::plugin::context::{DefaultRapierContext, RapierRigidBodySet};
+use bevy_rapier3d::plugin::context::{
+    DefaultRapierContext, RapierContextEntityLink, RapierRigidBodySet,
+};
 use pfc_rapier::DebugLine;
 use pfc_rapier::debug::flight_lines;
 
@@ -46,19 +48,21 @@ fn toggle(keys: Option<Res<ButtonInput<KeyCode>>>, mut draw: ResMut<DebugDraw>) 
 /// Every aircraft's lines, from its last physics step.
 fn draw(
     draw: Res<DebugDraw>,
-    sets: Query<&RapierRigidBodySet, With<DefaultRapierContext>>,
-    aircraft: Query<&Aircraft>,
+    sets: Query<(Entity, &RapierRigidBodySet, Has<DefaultRapierContext>)>,
+    aircraft: Query<(&Aircraft, Option<&RapierContextEntityLink>)>,
     mut gizmos: Gizmos,
     mut lines: Local<Vec<DebugLine>>,
 ) {
     if !draw.0 {
         return;
     }
-    let Ok(set) = sets.single() else {
-        return;
-    };
-    for a in &aircraft {
+    let default = sets.iter().find(|s| s.2).map(|s| s.0);
+    for (a, link) in &aircraft {
         let Some(flight) = a.flight() else {
+            continue;
+        };
+        // The body's rapier context: the aircraft's link, or the default one.
+        let Some(Ok((_, set, _))) = link.map(|l| l.0).or(default).map(|c| sets.get(c)) else {
             continue;
         };
         let Some(body) = set.bodies.get(flight.handle()) else {

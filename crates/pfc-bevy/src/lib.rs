@@ -56,7 +56,9 @@
 //!
 //! ## Scope and limits
 //!
-//! - Only the default rapier context (`DefaultRapierContext`) is flown.
+//! - Every rapier context is flown (bevy_rapier's multiple contexts): an aircraft flies in the
+//!   context its `RapierContextEntityLink` names, over that context's colliders, or without a link
+//!   in the `DefaultRapierContext`. All contexts step with the one `TimestepMode`.
 //! - The plugin sets the context's integration parameters to what the flight model needs (speed
 //!   cap lifted, one solver substep) and gives each aircraft within [`NEAR_SCENE_AGL_M`] of the
 //!   ground rapier's contact substeps back; other dynamic bodies of your scene that stack or touch

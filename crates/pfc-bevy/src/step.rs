@@ -11,6 +11,10 @@
 //! 4. [`observe_contacts`], after `StepSimulation`: touchdown and crash from rapier's narrow
 //!    phase, [`Touchdown`]/[`Crash`] messages, and the [`FlightSignals`] of the step.
 //!
+//! Each rapier context is flown on its own (its bodies, its scene for the rays, its integration
+//! parameters): an aircraft belongs to the context its `RapierContextEntityLink` names, or to the
+//! default one without a link.
+//!
 //! The flight model needs the step bevy_rapier is about to take, one per schedule run: it reads
 //! bevy_rapier's [`TimestepMode`]. `Fixed { dt, substeps: 1 }` steps `dt` every run (with the
 //! plugins in `PostUpdate`, one step per frame, whatever the frame took; in `FixedUpdate`, one
@@ -60,8 +64,8 @@ pub struct FlightClock {
     /// The step of the current schedule run, s (`None` when bevy_rapier does not step).
     pub(crate) current_dt: Option<Real>,
     pub(crate) warned: bool,
-    /// The context's own `max_ccd_substeps`, while the plugin has set it to 0.
-    pub(crate) ccd_substeps: Option<usize>,
+    /// Each context's own `max_ccd_substeps`, while the plugin has set it to 0.
+    pub(crate) ccd_substeps: std::collections::HashMap<Entity, usize>,
 }
 
 /// Lift rapier's speed cap and plan one solver substep on every new rapier context.
@@ -93,25 +97,33 @@ fn step_dt(mode: &TimestepMode, time: &Time) -> Result<Option<Real>, &'static st
     Ok((dt.is_finite() && dt > 0.0).then_some(dt))
 }
 
+/// A rapier context as [`apply_flight_models`] flies it: its entity, simulation, bodies,
+/// colliders, configuration, and whether it is the default one.
+type ContextToFly = (
+    Entity,
+    &'static mut RapierContextSimulation,
+    &'static mut RapierRigidBodySet,
+    &'static RapierContextColliders,
+    &'static RapierConfiguration,
+    Has<DefaultRapierContext>,
+);
+
+/// An aircraft as [`apply_flight_models`] flies it: its entity, the component, its controls, its
+/// body's handle and its context link (once bevy_rapier inserted them).
+type AircraftToFly = (
+    Entity,
+    &'static mut Aircraft,
+    &'static FlightControls,
+    Option<&'static RapierRigidBodyHandle>,
+    Option<&'static RapierContextEntityLink>,
+);
+
 /// The flight model of every aircraft for the step bevy_rapier takes next (see the
 /// [module](self) docs).
 #[allow(clippy::too_many_arguments)]
 pub fn apply_flight_models(
-    mut contexts: Query<
-        (
-            &mut RapierContextSimulation,
-            &mut RapierRigidBodySet,
-            &RapierContextColliders,
-            &RapierConfiguration,
-        ),
-        With<DefaultRapierContext>,
-    >,
-    mut aircraft: Query<(
-        Entity,
-        &mut Aircraft,
-        &FlightControls,
-        Option<&RapierRigidBodyHandle>,
-    )>,
+    mut contexts: Query<ContextToFly>,
+    mut aircraft: Query<AircraftToFly>,
     new_colliders: Query<(), Added<RapierColliderHandle>>,
     mut weather: ResMut<Weather>,
     mut clock: ResMut<FlightClock>,
@@ -133,138 +145,142 @@ pub fn apply_flight_models(
             return;
         }
     };
-    let Ok((mut sim, mut set, colliders, config)) = contexts.single_mut() else {
-        return;
-    };
-    if !config.physics_pipeline_active {
-        return;
-    }
-    clock.current_dt = Some(dt);
-    let set = &mut *set;
-    let sim = &mut *sim;
-    let scene = &colliders.colliders;
-    // What the AGL and wheel rays test, as pfc_rapier::World chooses: a short list of the scene's
-    // colliders (everything but aircraft) one by one; for a bigger scene, bevy_rapier's query
-    // pipeline, once its broad phase knows every collider (it learns of new ones during a step).
-    let filter = agl_filter(None);
-    scene_list.clear();
-    scene_list.extend(
-        scene
-            .iter_enabled()
-            .filter(|(h, c)| filter.test(&set.bodies, *h, c))
-            .map(|(h, _)| h)
-            .take(AGL_BRUTE_FORCE_MAX_COLLIDERS + 1),
-    );
-    scene_boxes.clear();
-    let rays = if scene_list.len() <= AGL_BRUTE_FORCE_MAX_COLLIDERS {
-        scene_boxes.extend(scene_list.iter().map(|h| scene[*h].compute_aabb()));
-        Rays::List(&scene_list)
-    } else if clock.steps > 0 && new_colliders.is_empty() {
-        Rays::QueryPipeline
-    } else {
-        Rays::EveryCollider
-    };
-    let mut flown = 0;
-    let mut any_near = false;
-    for (entity, mut a, controls, body_handle) in &mut aircraft {
-        // The entity's own handle component (no hashing); bevy_rapier's map in the frame that
-        // created the body, before its commands inserted the component.
-        let Some(handle) = body_handle
-            .map(|h| h.0)
-            .or_else(|| set.entity2body().get(&entity).copied())
-        else {
+    for (context, mut sim, mut set, colliders, config, is_default) in &mut contexts {
+        if !config.physics_pipeline_active {
             continue;
-        };
-        let a = &mut *a;
-        if a.flight.as_ref().map(FlightBody::handle) != Some(handle) {
-            start_flight(a, handle, set, colliders, &mut seeds);
         }
-        let Some(flight) = a.flight.as_mut() else {
-            continue;
+        clock.current_dt = Some(dt);
+        let set = &mut *set;
+        let sim = &mut *sim;
+        let scene = &colliders.colliders;
+        // What the AGL and wheel rays test, as pfc_rapier::World chooses: a short list of the scene's
+        // colliders (everything but aircraft) one by one; for a bigger scene, bevy_rapier's query
+        // pipeline, once its broad phase knows every collider (it learns of new ones during a step).
+        let filter = agl_filter(None);
+        scene_list.clear();
+        scene_list.extend(
+            scene
+                .iter_enabled()
+                .filter(|(h, c)| filter.test(&set.bodies, *h, c))
+                .map(|(h, _)| h)
+                .take(AGL_BRUTE_FORCE_MAX_COLLIDERS + 1),
+        );
+        scene_boxes.clear();
+        let rays = if scene_list.len() <= AGL_BRUTE_FORCE_MAX_COLLIDERS {
+            scene_boxes.extend(scene_list.iter().map(|h| scene[*h].compute_aabb()));
+            Rays::List(&scene_list)
+        } else if clock.steps > 0 && new_colliders.is_empty() {
+            Rays::QueryPipeline
+        } else {
+            Rays::EveryCollider
         };
-        flight.inputs = controls.0;
-        let bodies = &mut set.bodies;
-        let Some(body) = bodies.get(handle) else {
-            continue;
-        };
-        let here = convert::to_core_vec(body.translation());
-        let agl = match rays {
-            Rays::List(list) => cast_down_among(scene, list, here),
-            Rays::QueryPipeline => cast_down(
-                &sim.broad_phase,
-                &sim.narrow_phase,
-                bodies,
-                scene,
-                handle,
-                here,
-            ),
-            Rays::EveryCollider => height_above_ground(bodies, scene, Some(handle), here),
-        };
-        let mut env = Environment {
-            weather: &mut *weather.0,
-            agl,
-        };
-        flight.apply(bodies, &mut env, dt);
-        // A strut ray can only hit a scene collider whose box meets the sphere that holds every
-        // strut ray (pfc_rapier::World skips them the same way): in a small scene with none,
-        // the wheels are in the air without a ray.
-        let gear_clear = matches!(rays, Rays::List(_)) && {
-            let r = a.gear_reach + GEAR_MARGIN_M;
-            let c = bodies[handle].center_of_mass();
-            let sphere = Aabb::new(c - Vector::splat(r), c + Vector::splat(r));
-            !scene_boxes.iter().any(|b| b.intersects(&sphere))
-        };
-        match rays {
-            _ if gear_clear => flight.gear_in_the_air(),
-            Rays::List(list) => flight.apply_gear_with(bodies, scene, dt, |_, ray, max| {
-                list.iter()
-                    .filter_map(|h| {
-                        let c = &scene[*h];
-                        c.shape()
-                            .cast_ray_and_get_normal(c.position(), ray, max, true)
-                            .map(|hit| (*h, hit))
-                    })
-                    .min_by(|a, b| a.1.time_of_impact.total_cmp(&b.1.time_of_impact))
-            }),
-            Rays::QueryPipeline => {
-                let (bp, np) = (&sim.broad_phase, &sim.narrow_phase);
-                flight.apply_gear_with(bodies, scene, dt, |bodies, ray, max| {
-                    bp.as_query_pipeline(
-                        np.query_dispatcher(),
-                        bodies,
-                        scene,
-                        agl_filter(Some(handle)),
-                    )
-                    .cast_ray_and_get_normal(ray, max, true)
-                });
+        let mut flown = 0;
+        let mut any_near = false;
+        for (entity, mut a, controls, body_handle, link) in &mut aircraft {
+            // An aircraft flies in the context its link names, or without one in the default.
+            if !link.map_or(is_default, |l| l.0 == context) {
+                continue;
             }
-            Rays::EveryCollider => flight.apply_gear(bodies, scene, dt),
-        }
-        flown += 1;
-        a.near = agl < NEAR_SCENE_AGL_M;
-        any_near |= a.near;
-        if let Some(body) = bodies.get_mut(handle) {
-            let extra = if a.near {
-                CONTACT_SOLVER_ITERATIONS - FLIGHT_SOLVER_ITERATIONS
-            } else {
-                0
+            // The entity's own handle component (no hashing); bevy_rapier's map in the frame that
+            // created the body, before its commands inserted the component.
+            let Some(handle) = body_handle
+                .map(|h| h.0)
+                .or_else(|| set.entity2body().get(&entity).copied())
+            else {
+                continue;
             };
-            if body.additional_solver_iterations() != extra {
-                body.set_additional_solver_iterations(extra);
+            let a = &mut *a;
+            if a.flight.as_ref().map(FlightBody::handle) != Some(handle) {
+                start_flight(a, handle, set, colliders, &mut seeds);
+            }
+            let Some(flight) = a.flight.as_mut() else {
+                continue;
+            };
+            flight.inputs = controls.0;
+            let bodies = &mut set.bodies;
+            let Some(body) = bodies.get(handle) else {
+                continue;
+            };
+            let here = convert::to_core_vec(body.translation());
+            let agl = match rays {
+                Rays::List(list) => cast_down_among(scene, list, here),
+                Rays::QueryPipeline => cast_down(
+                    &sim.broad_phase,
+                    &sim.narrow_phase,
+                    bodies,
+                    scene,
+                    handle,
+                    here,
+                ),
+                Rays::EveryCollider => height_above_ground(bodies, scene, Some(handle), here),
+            };
+            let mut env = Environment {
+                weather: &mut *weather.0,
+                agl,
+            };
+            flight.apply(bodies, &mut env, dt);
+            // A strut ray can only hit a scene collider whose box meets the sphere that holds every
+            // strut ray (pfc_rapier::World skips them the same way): in a small scene with none,
+            // the wheels are in the air without a ray.
+            let gear_clear = matches!(rays, Rays::List(_)) && {
+                let r = a.gear_reach + GEAR_MARGIN_M;
+                let c = bodies[handle].center_of_mass();
+                let sphere = Aabb::new(c - Vector::splat(r), c + Vector::splat(r));
+                !scene_boxes.iter().any(|b| b.intersects(&sphere))
+            };
+            match rays {
+                _ if gear_clear => flight.gear_in_the_air(),
+                Rays::List(list) => flight.apply_gear_with(bodies, scene, dt, |_, ray, max| {
+                    list.iter()
+                        .filter_map(|h| {
+                            let c = &scene[*h];
+                            c.shape()
+                                .cast_ray_and_get_normal(c.position(), ray, max, true)
+                                .map(|hit| (*h, hit))
+                        })
+                        .min_by(|a, b| a.1.time_of_impact.total_cmp(&b.1.time_of_impact))
+                }),
+                Rays::QueryPipeline => {
+                    let (bp, np) = (&sim.broad_phase, &sim.narrow_phase);
+                    flight.apply_gear_with(bodies, scene, dt, |bodies, ray, max| {
+                        bp.as_query_pipeline(
+                            np.query_dispatcher(),
+                            bodies,
+                            scene,
+                            agl_filter(Some(handle)),
+                        )
+                        .cast_ray_and_get_normal(ray, max, true)
+                    });
+                }
+                Rays::EveryCollider => flight.apply_gear(bodies, scene, dt),
+            }
+            flown += 1;
+            a.near = agl < NEAR_SCENE_AGL_M;
+            any_near |= a.near;
+            if let Some(body) = bodies.get_mut(handle) {
+                let extra = if a.near {
+                    CONTACT_SOLVER_ITERATIONS - FLIGHT_SOLVER_ITERATIONS
+                } else {
+                    0
+                };
+                if body.additional_solver_iterations() != extra {
+                    body.set_additional_solver_iterations(extra);
+                }
             }
         }
-    }
-    // rapier's CCD pass only clamps a body that would hit something within the step: in a scene
-    // of nothing but aircraft, none near the ground, it is skipped (as pfc_rapier::World does);
-    // the context's own setting comes back as soon as one is near or another body exists.
-    let p = &mut sim.integration_parameters;
-    if !any_near && flown > 0 && set.bodies.len() == flown {
-        if clock.ccd_substeps.is_none() {
-            clock.ccd_substeps = Some(p.max_ccd_substeps);
-            p.max_ccd_substeps = 0;
+        // rapier's CCD pass only clamps a body that would hit something within the step: in a scene
+        // of nothing but aircraft, none near the ground, it is skipped (as pfc_rapier::World does);
+        // the context's own setting comes back as soon as one is near or another body exists.
+        let p = &mut sim.integration_parameters;
+        if !any_near && flown > 0 && set.bodies.len() == flown {
+            clock.ccd_substeps.entry(context).or_insert_with(|| {
+                let own = p.max_ccd_substeps;
+                p.max_ccd_substeps = 0;
+                own
+            });
+        } else if let Some(n) = clock.ccd_substeps.remove(&context) {
+            p.max_ccd_substeps = n;
         }
-    } else if let Some(n) = clock.ccd_substeps.take() {
-        p.max_ccd_substeps = n;
     }
 }
 
@@ -378,11 +394,19 @@ fn copy_signals(to: &mut Signals, from: &Signals) {
 /// After bevy_rapier's step: contacts, touchdown and crash messages, signals (see the
 /// [module](self) docs).
 pub fn observe_contacts(
-    contexts: Query<
-        (&RapierContextSimulation, &RapierContextColliders),
-        With<DefaultRapierContext>,
-    >,
-    mut aircraft: Query<(Entity, &mut Aircraft, &mut FlightSignals)>,
+    contexts: Query<(
+        Entity,
+        &RapierContextSimulation,
+        &RapierContextColliders,
+        &RapierConfiguration,
+        Has<DefaultRapierContext>,
+    )>,
+    mut aircraft: Query<(
+        Entity,
+        &mut Aircraft,
+        &mut FlightSignals,
+        Option<&RapierContextEntityLink>,
+    )>,
     mut clock: ResMut<FlightClock>,
     mut touchdowns: MessageWriter<Touchdown>,
     mut crashes: MessageWriter<Crash>,
@@ -390,11 +414,17 @@ pub fn observe_contacts(
     let Some(dt) = clock.current_dt.take() else {
         return;
     };
-    let Ok((sim, colliders)) = contexts.single() else {
-        return;
-    };
+    let default = contexts.iter().find(|c| c.4).map(|c| c.0);
     let time = clock.time_s;
-    for (entity, mut a, mut signals) in &mut aircraft {
+    for (entity, mut a, mut signals, link) in &mut aircraft {
+        let Some(Ok((_, sim, colliders, config, _))) =
+            link.map(|l| l.0).or(default).map(|c| contexts.get(c))
+        else {
+            continue;
+        };
+        if !config.physics_pipeline_active {
+            continue;
+        }
         let a = &mut *a;
         let Some(flight) = a.flight.as_mut() else {
             continue;

@@ -363,3 +363,51 @@ fn default_gust_seeds_differ_per_aircraft_as_the_worlds() {
         3
     );
 }
+
+/// A second rapier context (bevy_rapier's multiple contexts): an aircraft linked to it flies
+/// there, over that context's own ground, bit for bit as the same aircraft flies alone in the
+/// default context of another App, while a twin in the default context beside it flies the
+/// same; each context holds its one aircraft body.
+#[test]
+fn an_aircraft_in_a_second_context_flies_as_in_the_default_one() {
+    use bevy_rapier3d::plugin::context::{
+        RapierContextEntityLink, RapierContextSimulation, RapierRigidBodySet,
+    };
+    let mut alone = app(Sched::PostUpdate);
+    let a = spawn_trimmed(&mut alone, "trainer", START, 0.0, 0.0);
+    let mut two = app(Sched::PostUpdate);
+    let second = two
+        .world_mut()
+        .spawn(RapierContextSimulation::default())
+        .id();
+    let ground = {
+        let world = two.world_mut();
+        let g = pfc_bevy::spawn_ground(&mut world.commands());
+        world.flush();
+        g
+    };
+    two.world_mut()
+        .entity_mut(ground)
+        .insert(RapierContextEntityLink(second));
+    let first = spawn_trimmed(&mut two, "trainer", START, 0.0, 0.0);
+    let linked = spawn_trimmed(&mut two, "trainer", START, 0.0, 0.0);
+    two.world_mut()
+        .entity_mut(linked)
+        .insert(RapierContextEntityLink(second));
+    for _ in 0..1200 {
+        alone.update();
+        two.update();
+    }
+    let reference = signals(&alone, a);
+    assert!(reference.altitude_m > 490.0 && reference.airspeed_kmh > 170.0);
+    assert_eq!(signals(&two, linked), reference);
+    assert_eq!(signals(&two, first), reference);
+    let world = two.world_mut();
+    let mut sets = world.query::<(bevy::prelude::Entity, &RapierRigidBodySet)>();
+    let mut counts: Vec<(bool, usize)> = sets
+        .iter(world)
+        .map(|(e, s)| (e == second, s.bodies.len()))
+        .collect();
+    counts.sort();
+    assert_eq!(counts, [(false, 1), (true, 1)]);
+}
