@@ -100,8 +100,8 @@ pub struct FlightSignals(pub Signals);
 /// `pfc_rapier::world::default_gust_seed(seed, n)` (rad, in [0, 2π)) for the n-th such aircraft
 /// the plugin starts in this App, counting from 0 in the order it first flies them (aircraft
 /// spawned in the same frame: in the order of Bevy's query, the spawn order for aircraft built
-/// alike): the seeds `pfc_rapier::World` gives its slots 0, 1, 2... So aircraft spawned alike do not
-/// all fly the same gusts, and the same sequence of spawns flies the same gusts again. A body
+/// alike): the seeds `pfc_rapier::World` gives its slots 0, 1, 2... So aircraft spawned alike do
+/// not all fly the same gusts, and the same sequence of spawns flies the same gusts again. A body
 /// that bevy_rapier re-creates keeps its aircraft's seed.
 #[derive(Resource, Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct GustSeeds {

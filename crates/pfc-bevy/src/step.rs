@@ -153,9 +153,10 @@ pub fn apply_flight_models(
         let set = &mut *set;
         let sim = &mut *sim;
         let scene = &colliders.colliders;
-        // What the AGL and wheel rays test, as pfc_rapier::World chooses: a short list of the scene's
-        // colliders (everything but aircraft) one by one; for a bigger scene, bevy_rapier's query
-        // pipeline, once its broad phase knows every collider (it learns of new ones during a step).
+        // What the AGL and wheel rays test, as pfc_rapier::World chooses: a short list of the
+        // scene's colliders (everything but aircraft) one by one; for a bigger scene, bevy_rapier's
+        // query pipeline, once its broad phase knows every collider (it learns of new ones during
+        // a step).
         let filter = agl_filter(None);
         scene_list.clear();
         scene_list.extend(
@@ -414,43 +415,42 @@ pub fn observe_contacts(
     let Some(dt) = clock.current_dt.take() else {
         return;
     };
-    let default = contexts.iter().find(|c| c.4).map(|c| c.0);
     let time = clock.time_s;
-    for (entity, mut a, mut signals, link) in &mut aircraft {
-        let Some(Ok((_, sim, colliders, config, _))) =
-            link.map(|l| l.0).or(default).map(|c| contexts.get(c))
-        else {
-            continue;
-        };
+    for (context, sim, colliders, config, is_default) in &contexts {
         if !config.physics_pipeline_active {
             continue;
         }
-        let a = &mut *a;
-        let Some(flight) = a.flight.as_mut() else {
-            continue;
-        };
-        // Airborne, far from the ground, no wheel on it: nothing could have touched in this step
-        // (pfc_rapier::World skips these too). The signals are still the step's.
-        if !a.near && flight.contacts().airborne() && !flight.gear().iter().any(|w| w.contact) {
+        for (entity, mut a, mut signals, link) in &mut aircraft {
+            if !link.map_or(is_default, |l| l.0 == context) {
+                continue;
+            }
+            let a = &mut *a;
+            let Some(flight) = a.flight.as_mut() else {
+                continue;
+            };
+            // Airborne, far from the ground, no wheel on it: nothing could have touched in this
+            // step (pfc_rapier::World skips these too). The signals are still the step's.
+            if !a.near && flight.contacts().airborne() && !flight.gear().iter().any(|w| w.contact) {
+                copy_signals(&mut signals.0, flight.signals());
+                continue;
+            }
+            let before = (flight.contacts().touchdown, flight.contacts().crash);
+            flight.observe_contacts(
+                &colliders.colliders,
+                &sim.narrow_phase,
+                &a.collider_handles,
+                time,
+                dt,
+            );
+            let report = flight.contacts();
+            if let (None, Some(touchdown)) = (before.0, report.touchdown) {
+                touchdowns.write(Touchdown { entity, touchdown });
+            }
+            if let (None, Some(crash)) = (before.1, report.crash) {
+                crashes.write(Crash { entity, crash });
+            }
             copy_signals(&mut signals.0, flight.signals());
-            continue;
         }
-        let before = (flight.contacts().touchdown, flight.contacts().crash);
-        flight.observe_contacts(
-            &colliders.colliders,
-            &sim.narrow_phase,
-            &a.collider_handles,
-            time,
-            dt,
-        );
-        let report = flight.contacts();
-        if let (None, Some(touchdown)) = (before.0, report.touchdown) {
-            touchdowns.write(Touchdown { entity, touchdown });
-        }
-        if let (None, Some(crash)) = (before.1, report.crash) {
-            crashes.write(Crash { entity, crash });
-        }
-        copy_signals(&mut signals.0, flight.signals());
     }
     clock.time_s += f64::from(dt);
     clock.steps += 1;
