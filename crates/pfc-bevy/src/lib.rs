@@ -39,10 +39,11 @@
 //! | [`Aircraft`] | the definition (from a preset name, an `AircraftDef`, or a `.aircraft.toml` asset) and the flight model |
 //! | [`FlightControls`] | the core's inputs, read at every physics step |
 //! | [`FlightSignals`] | the instruments, written at every physics step |
-//! | bevy_rapier components | [`spawn_aircraft`]'s rigid body, massless child colliders, mass properties, no sleeping |
+//! | bevy_rapier components | [`spawn_aircraft`]'s rigid body, massless colliders (one compound collider on the entity itself where the definition's share one material), mass properties, no sleeping |
 //!
 //! Resources and messages: [`Weather`] (any `WeatherSource`, calm by default), [`FlightClock`]
-//! (simulation time), [`Touchdown`] and [`Crash`] (from `pfc_core::contact`), and
+//! (simulation time), [`GustSeeds`] (each aircraft's default gust seed, as `pfc_rapier::World`
+//! seeds its slots), [`Touchdown`] and [`Crash`] (from `pfc_core::contact`), and
 //! [`AircraftLoadFailed`] for a definition file that did not load.
 //!
 //! Definitions: [`spawn_preset`] takes a preset name, [`spawn_definition`] an `AircraftDef`
@@ -50,9 +51,14 @@
 //! `pfc_core::aircraft::Aircraft`; an [`AircraftFromAsset`] entity waits for a
 //! `.aircraft.toml` asset ([`asset`]).
 //!
+//! [`keys`] is what the `bevy_fly` example's keyboard does to [`FlightControls`], as plain data,
+//! so that a scripted pilot (the headless circuit test) presses the same keys a person does.
+//!
 //! ## Scope and limits
 //!
-//! - Only the default rapier context (`DefaultRapierContext`) is flown.
+//! - Every rapier context is flown (bevy_rapier's multiple contexts): an aircraft flies in the
+//!   context its `RapierContextEntityLink` names, over that context's colliders, or without a link
+//!   in the `DefaultRapierContext`. All contexts step with the one `TimestepMode`.
 //! - The plugin sets the context's integration parameters to what the flight model needs (speed
 //!   cap lifted, one solver substep) and gives each aircraft within [`NEAR_SCENE_AGL_M`] of the
 //!   ground rapier's contact substeps back; other dynamic bodies of your scene that stack or touch
@@ -93,6 +99,7 @@ pub mod convert;
 #[cfg(feature = "debug-gizmos")]
 pub mod debug;
 pub mod events;
+pub mod keys;
 pub mod spawn;
 pub mod step;
 
@@ -104,11 +111,14 @@ use bevy::prelude::*;
 use bevy_rapier3d::prelude::PhysicsSet;
 
 pub use asset::{AircraftAsset, AircraftFromAsset, AircraftLoadFailed, AircraftLoader};
-pub use components::{Aircraft, FlightControls, FlightSignals, Weather};
+pub use components::{Aircraft, FlightControls, FlightSignals, GustSeeds, Weather};
 #[cfg(feature = "debug-gizmos")]
 pub use debug::{DebugDraw, PfcDebugPlugin};
 pub use events::{Crash, Touchdown};
-pub use spawn::{spawn_aircraft, spawn_definition, spawn_preset, spawn_trimmed, trimmed_spawn};
+pub use spawn::{
+    on_runway, spawn_aircraft, spawn_definition, spawn_ground, spawn_preset, spawn_trimmed,
+    trimmed_spawn,
+};
 pub use step::{FlightClock, NEAR_SCENE_AGL_M};
 
 /// The flight model for every [`Aircraft`] entity, in bevy_rapier's schedule (see the crate
@@ -144,6 +154,7 @@ impl Plugin for PfcPlugin {
     fn build(&self, app: &mut App) {
         app.init_resource::<Weather>()
             .init_resource::<FlightClock>()
+            .init_resource::<GustSeeds>()
             .add_message::<Touchdown>()
             .add_message::<Crash>()
             .add_message::<AircraftLoadFailed>();

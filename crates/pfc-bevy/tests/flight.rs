@@ -321,3 +321,93 @@ fn presets_and_definitions_by_name_and_with_errors() {
     assert!(flying(&app, glider));
     assert_eq!(body_count(&mut app), 1);
 }
+
+/// Aircraft spawned without a gust seed get the seeds pfc_rapier::World gives its first slots
+/// (`default_gust_seed(0, n)` for the n-th, bit for bit, three different phases), in spawn order;
+/// a spawn's own seed is kept and takes no default.
+#[test]
+fn default_gust_seeds_differ_per_aircraft_as_the_worlds() {
+    let mut w = pfc_rapier::World::default();
+    let mut app = app(Sched::PostUpdate);
+    let trainer = std::sync::Arc::new(pfc_rapier::presets::trainer());
+    let (mut world_seeds, mut entities) = (Vec::new(), Vec::new());
+    for k in 0..3 {
+        let at = Vec3::new(k as Real * 100.0, 500.0, 0.0);
+        let (id, _) = w
+            .spawn_trimmed(trainer.clone(), at, 0.0, AIRSPEED_MS)
+            .unwrap();
+        world_seeds.push(w.flight(id).unwrap().state().wind.gust_seed);
+        let world = app.world_mut();
+        let mut commands = world.commands();
+        let (e, _) =
+            pfc_bevy::spawn_trimmed(&mut commands, trainer.clone(), at, 0.0, AIRSPEED_MS).unwrap();
+        world.flush();
+        entities.push(e);
+    }
+    let own = spawn_trimmed(&mut app, "trainer", Vec3::new(0.0, 600.0, 0.0), 0.0, 1.5);
+    app.update();
+    let seed = |e| {
+        let a = app.world().get::<pfc_bevy::Aircraft>(e).unwrap();
+        a.flight().unwrap().state().wind.gust_seed
+    };
+    let seeds: Vec<Real> = entities.iter().map(|e| seed(*e)).collect();
+    let expected: Vec<Real> = (0..3)
+        .map(|n| pfc_rapier::world::default_gust_seed(0, n))
+        .collect();
+    assert_eq!(seeds, expected);
+    assert_eq!(seeds, world_seeds);
+    assert!(seeds[0] != seeds[1] && seeds[1] != seeds[2] && seeds[0] != seeds[2]);
+    assert_eq!(seed(own), 1.5);
+    assert_eq!(
+        app.world().resource::<pfc_bevy::GustSeeds>().handed_out(),
+        3
+    );
+}
+
+/// A second rapier context (bevy_rapier's multiple contexts): an aircraft linked to it flies
+/// there, over that context's own ground, bit for bit as the same aircraft flies alone in the
+/// default context of another App, while a twin in the default context beside it flies the
+/// same; each context holds its one aircraft body.
+#[test]
+fn an_aircraft_in_a_second_context_flies_as_in_the_default_one() {
+    use bevy_rapier3d::plugin::context::{
+        RapierContextEntityLink, RapierContextSimulation, RapierRigidBodySet,
+    };
+    let mut alone = app(Sched::PostUpdate);
+    let a = spawn_trimmed(&mut alone, "trainer", START, 0.0, 0.0);
+    let mut two = app(Sched::PostUpdate);
+    let second = two
+        .world_mut()
+        .spawn(RapierContextSimulation::default())
+        .id();
+    let ground = {
+        let world = two.world_mut();
+        let g = pfc_bevy::spawn_ground(&mut world.commands());
+        world.flush();
+        g
+    };
+    two.world_mut()
+        .entity_mut(ground)
+        .insert(RapierContextEntityLink(second));
+    let first = spawn_trimmed(&mut two, "trainer", START, 0.0, 0.0);
+    let linked = spawn_trimmed(&mut two, "trainer", START, 0.0, 0.0);
+    two.world_mut()
+        .entity_mut(linked)
+        .insert(RapierContextEntityLink(second));
+    for _ in 0..1200 {
+        alone.update();
+        two.update();
+    }
+    let reference = signals(&alone, a);
+    assert!(reference.altitude_m > 490.0 && reference.airspeed_kmh > 170.0);
+    assert_eq!(signals(&two, linked), reference);
+    assert_eq!(signals(&two, first), reference);
+    let world = two.world_mut();
+    let mut sets = world.query::<(bevy::prelude::Entity, &RapierRigidBodySet)>();
+    let mut counts: Vec<(bool, usize)> = sets
+        .iter(world)
+        .map(|(e, s)| (e == second, s.bodies.len()))
+        .collect();
+    counts.sort();
+    assert_eq!(counts, [(false, 1), (true, 1)]);
+}
