@@ -49,6 +49,27 @@ impl Pair {
         (f(&mut self.free), f(&mut self.rapier))
     }
 
+    /// `steps` steps of each world from the runway under its own scripted pilot (take-off and
+    /// climb, `MissionConfig::default()`), checked step by step as [`Pair::step`] does. Returns,
+    /// per step, whether the free world flew free, and its height above ground after the step, m.
+    fn take_off(&mut self, id: AircraftId, steps: usize) -> (Vec<bool>, Vec<Real>) {
+        let mut pilots = (
+            ScriptedFlight::new(MissionConfig::default()),
+            ScriptedFlight::new(MissionConfig::default()),
+        );
+        let dt = self.free.dt();
+        let (mut free, mut agl) = (Vec::new(), Vec::new());
+        for k in 0..steps {
+            let c = pilots.0.update(self.free.signals(id).unwrap(), dt);
+            self.free.set_controls(id, c).unwrap();
+            let c = pilots.1.update(self.rapier.signals(id).unwrap(), dt);
+            self.rapier.set_controls(id, c).unwrap();
+            free.push(self.step(k));
+            agl.push(self.free.agl(id).unwrap());
+        }
+        (free, agl)
+    }
+
     /// One step of each; panics at the first step whose digests differ. Returns whether the
     /// free world flew this step without rapier's pipeline.
     fn step(&mut self, k: usize) -> bool {
@@ -71,21 +92,7 @@ fn a_take_off_and_climb_out_gives_rapiers_bits_and_flies_free_once_clear() {
     let g = gear_height(&trainer);
     let mut p = Pair::new();
     let (id, _) = p.both(|w| w.spawn(trainer.clone(), &Spawn::on_runway(g)));
-    let mut pilots = (
-        ScriptedFlight::new(MissionConfig::default()),
-        ScriptedFlight::new(MissionConfig::default()),
-    );
-    let dt = p.free.dt();
-    let mut free = Vec::new();
-    let mut agl = Vec::new();
-    for k in 0..60 * HZ {
-        let c = pilots.0.update(p.free.signals(id).unwrap(), dt);
-        p.free.set_controls(id, c).unwrap();
-        let c = pilots.1.update(p.rapier.signals(id).unwrap(), dt);
-        p.rapier.set_controls(id, c).unwrap();
-        free.push(p.step(k));
-        agl.push(p.free.agl(id).unwrap());
-    }
+    let (free, agl) = p.take_off(id, 60 * HZ);
     let first = free.iter().position(|f| *f).expect("never flew free");
     // On the ground and in the first metres of the climb, rapier; from then on, free.
     assert!(free[first..].iter().all(|f| *f), "free flight stopped");
@@ -108,19 +115,7 @@ fn a_take_off_climb_glide_and_touchdown_cross_the_boundary_both_ways_with_rapier
     let g = gear_height(&trainer);
     let mut p = Pair::new();
     let (id, _) = p.both(|w| w.spawn(trainer.clone(), &Spawn::on_runway(g)));
-    let mut pilots = (
-        ScriptedFlight::new(MissionConfig::default()),
-        ScriptedFlight::new(MissionConfig::default()),
-    );
-    let dt = p.free.dt();
-    let mut free = Vec::new();
-    for k in 0..60 * HZ {
-        let c = pilots.0.update(p.free.signals(id).unwrap(), dt);
-        p.free.set_controls(id, c).unwrap();
-        let c = pilots.1.update(p.rapier.signals(id).unwrap(), dt);
-        p.rapier.set_controls(id, c).unwrap();
-        free.push(p.step(k));
-    }
+    let (mut free, _) = p.take_off(id, 60 * HZ);
     let climbed = p.free.agl(id).unwrap();
     assert!(free[60 * HZ - 1], "not free at {climbed} m after the climb");
     p.both(|w| w.set_controls(id, ControlInputs::default()).unwrap());
