@@ -238,3 +238,32 @@ def test_action_zero_is_the_trim_and_the_ends_are_the_ranges() -> None:
     for action, want in [(0.0, trim), (1.0, [1.0, 1.0, 1.0, 1.0]), (-1.0, [-1.0, -1.0, -1.0, 0.0])]:
         envs.step(np.full((N, 4), action))
         assert envs.fleet.controls[:, cols].tolist() == [want] * N, action
+
+
+@pytest.mark.parametrize("env_id", ["pfc/HeadingHold-v0", "pfc/Landing-v0"])
+def test_out_of_range_and_other_typed_actions_fly_as_in_the_vector_env(env_id: str) -> None:
+    # The single env turns a float array into controls with Python floats, and anything else
+    # through np.asarray and np.clip first; the vector env always uses numpy. Actions up to 3
+    # times the range (about two thirds of them beyond it), as float32, float64, a list and a
+    # tuple, must fly as the vector env's float32 rows, bit for bit. (A control beyond its
+    # range would be clamped by the Sim as well, so this checks the arithmetic on each side of
+    # the trim rather than the clip itself.)
+    single = gymnasium.make(env_id, **SHORT)
+    vec = make_vec(env_id, n=1, **SHORT)
+    o1, _ = single.reset(seed=3)
+    o2, _ = vec.reset(seed=3)
+    np.testing.assert_array_equal(o1, o2[0])
+    rng = np.random.default_rng(9)
+    width = single.action_space.shape[0]
+    kinds = [lambda a: a, lambda a: a.astype(np.float64), lambda a: a.tolist(), tuple]
+    clipped = 0
+    for k in range(8):
+        a = rng.uniform(-3.0, 3.0, width).astype(np.float32)
+        clipped += int((np.abs(a) > 1.0).sum())
+        r1 = single.step(kinds[k % len(kinds)](a))
+        r2 = vec.step(a[np.newaxis, :])
+        np.testing.assert_array_equal(r1[0], r2[0][0])
+        assert (r1[1], r1[2], r1[3]) == (r2[1][0], r2[2][0], r2[3][0])
+        if r1[2] or r1[3]:
+            break
+    assert clipped >= 4

@@ -214,6 +214,8 @@ class FixedWingEnv(gymnasium.Env[np.ndarray, np.ndarray]):
         #: The controls action 0 holds this episode: its start trim's (or the level trim's).
         self.steps = 0
         self.axes = Axes.of(self.task.action_names)
+        self._shape = (len(self.axes.names),)
+        self._low, self._high = self.axes.low.tolist(), self.axes.high.tolist()
         self.zero = trim_controls(self.trim.trim, self.axes)
         self.action_space = spaces.Box(-1.0, 1.0, shape=(len(self.axes.names),), dtype=np.float32)
         self.observation_space = spaces.Box(
@@ -234,6 +236,23 @@ class FixedWingEnv(gymnasium.Env[np.ndarray, np.ndarray]):
 
     def _flight(self) -> Flight:
         return Flight.of_sim(self.sim, self.task.signals, self.task.uses_contacts)
+
+    def _controls(self, action: Any) -> list[float]:
+        """The controls of ``action`` on the action axes (:func:`controls_of`), as Python floats.
+
+        One row of float64 arithmetic in Python gives the same bits as numpy's (each ``+`` and
+        ``*`` rounds once in both), and costs about 1 µs where ``_action`` and ``controls_of``
+        on a one-row array cost about 6. Anything but a float array of the right shape goes
+        through ``_action``, which checks it and names what is wrong."""
+        if not (
+            isinstance(action, np.ndarray) and action.shape == self._shape and action.dtype.kind == "f"
+        ):
+            action = _action(action, self.axes)
+        out = []
+        for a, t, lo, hi in zip(action.tolist(), self.zero.tolist(), self._low, self._high):
+            a = min(max(a, -1.0), 1.0)  # np.clip's result, NaN kept: max(nan, -1.0) is nan
+            out.append(t + a * ((hi - t) if a >= 0.0 else (t - lo)))
+        return out
 
     def _time(self) -> float:
         return self.steps * self.frame_skip * self.sim.dt
@@ -275,8 +294,7 @@ class FixedWingEnv(gymnasium.Env[np.ndarray, np.ndarray]):
     def step(
         self, action: np.ndarray
     ) -> tuple[np.ndarray, float, bool, bool, dict[str, Any]]:
-        c = controls_of(_action(action, self.axes), self.zero, self.axes.low, self.axes.high)
-        v = {n: float(x) for n, x in zip(self.axes.names, c)}
+        v = dict(zip(self.axes.names, self._controls(action)))
         self.sim.set_controls(
             pitch=v["pitch"],
             roll=v["roll"],

@@ -108,10 +108,8 @@ class Flight:
         """
         s = sim.signals
         st = sim.state
-        row = np.concatenate(
-            [st["position"], st["velocity"], st["attitude"], st["angular_velocity"]]
-        )
-        obs = row.astype(np.float32)[np.newaxis, :]
+        parts = [st["position"], st["velocity"], st["attitude"], st["angular_velocity"]]
+        obs = np.concatenate(parts, dtype=np.float32).reshape(1, -1)
         values = np.array([s[k] for k in names], dtype=np.float32)[:, np.newaxis]
         return cls(dict(zip(names, values)), obs, contact_rows(sim) if contacts else None)
 
@@ -212,8 +210,35 @@ def body_frame(vectors: np.ndarray, quats: np.ndarray) -> np.ndarray:
     """
     u = -quats[:, :3].astype(np.float64)
     w = quats[:, 3:4].astype(np.float64)
-    t = 2.0 * np.cross(u, vectors)
-    return vectors + w * t + np.cross(u, t)
+    t = 2.0 * cross(u, vectors)
+    return vectors + w * t + cross(u, t)
+
+
+def cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """The cross products of rows ``[N, 3]`` by rows ``[N, 3]`` (float64): ``np.cross``'s own
+    expressions (``a1 b2 - a2 b1``, ...) written out, so the same bits. ``np.cross`` spends
+    about 15 µs a call moving axes about, which on the single env's one row was an eighth of a
+    Waypoints step; this takes about 5."""
+    a0, a1, a2 = a[:, 0], a[:, 1], a[:, 2]
+    b0, b1, b2 = b[:, 0], b[:, 1], b[:, 2]
+    out = np.empty(a.shape)
+    out[:, 0] = a1 * b2 - a2 * b1
+    out[:, 1] = a2 * b0 - a0 * b2
+    out[:, 2] = a0 * b1 - a1 * b0
+    return out
+
+
+def dot3(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """The dot products of rows ``[N, 3]``: ``np.add.reduce``, which is what ``np.sum(a * b,
+    axis=1)`` calls (the same bits) without ``np.sum``'s Python wrapper (about 1 µs a call)."""
+    out: np.ndarray = np.add.reduce(a * b, axis=1)
+    return out
+
+
+def norm3(v: np.ndarray) -> np.ndarray:
+    """The lengths of rows ``[N, 3]``, m: ``sqrt(dot3(v, v))``."""
+    out: np.ndarray = np.sqrt(dot3(v, v))
+    return out
 
 
 class Task:
@@ -464,9 +489,9 @@ class HeadingHold(Task):
     def evaluate(
         self, flight: Flight, obs: np.ndarray
     ) -> tuple[np.ndarray, np.ndarray, dict[str, np.ndarray]]:
-        alt = np.abs(obs[:, 1].astype(np.float64))
-        head = np.abs(obs[:, 5].astype(np.float64))
-        bank = np.abs(obs[:, 4].astype(np.float64))
+        # One float64 copy of the three columns, not three (each numpy call costs ~1 µs, which
+        # is most of the single env's one-row work).
+        alt, head, bank = np.abs(obs[:, (1, 5, 4)].astype(np.float64)).T
         reward = 1.0 - np.minimum(alt / 100.0, 1.0) - head / 180.0 - bank / 360.0
         info = self.info()
         info["success"] = (head < self.SUCCESS_HEADING_DEG) & (alt < self.SUCCESS_ALTITUDE_M)
@@ -590,7 +615,7 @@ class Waypoints(Task):
         out[:, 0] = -b[:, 2]
         out[:, 1] = b[:, 0]
         out[:, 2] = b[:, 1]
-        out[:, 3] = np.sqrt(np.sum(d * d, axis=1))
+        out[:, 3] = norm3(d)
         for k, name in enumerate(("airspeed", "climbRate", "pitch", "bank", "angleOfAttack", "sideslip", "RPM")):
             out[:, 4 + k] = s[name][rows]
         out[:, 11:14] = o_rows[:, _RATE]
@@ -605,16 +630,15 @@ class Waypoints(Task):
         gate = self.gates[everyone, idx]
         p0 = self.last_position
         p1 = flight.observations[:, _POS].astype(np.float64)
-        before = np.sqrt(np.sum((gate - p0) ** 2, axis=1))
-        after = np.sqrt(np.sum((gate - p1) ** 2, axis=1))
+        to_gate = gate - p0
+        before = norm3(to_gate)
+        after = norm3(gate - p1)
         # The closest approach of the straight path p0 -> p1 to the gate.
         seg = p1 - p0
-        length2 = np.sum(seg * seg, axis=1)
-        along = np.clip(np.sum((gate - p0) * seg, axis=1) / np.maximum(length2, 1e-12), 0.0, 1.0)
+        length2 = dot3(seg, seg)
+        along = np.clip(dot3(to_gate, seg) / np.maximum(length2, 1e-12), 0.0, 1.0)
         closest = p0 + along[:, np.newaxis] * seg
-        passed = (np.sqrt(np.sum((gate - closest) ** 2, axis=1)) <= self.GATE_RADIUS_M) & (
-            self.next_gate < self.GATES
-        )
+        passed = (norm3(gate - closest) <= self.GATE_RADIUS_M) & (self.next_gate < self.GATES)
         reward = (before - after) / self.PROGRESS_SCALE_M + self.GATE_REWARD * passed
         self.next_gate += passed
         self.last_position = p1
