@@ -7,10 +7,17 @@
 //! `cargo bench --bench core_bench -- --warm-up-time 1 --measurement-time 3`; the same four cases
 //! run in a plain loop for instruction counts in `crates/pfc-core/examples/profile_tick.rs`
 //! (docs/benchmarks.md).
+//!
+//! `core_tick_block/K` and `core_tick_propeller_block/K` tick K independent aircraft (the same
+//! definition, K different bodies from `common::bench_flights`) one after the other in each
+//! iteration, reported per aircraft-tick (criterion's throughput in elements): whether the
+//! processor overlaps independent ticks better than the one aircraft's successive ticks, which
+//! share their state (docs/benchmarks.md, "Several aircraft side by side (measured)"). `K = 1` is
+//! the plain tick, measured in the same group for the comparison.
 
 use std::hint::black_box;
 
-use criterion::{Criterion, criterion_group, criterion_main};
+use criterion::{Criterion, Throughput, criterion_group, criterion_main};
 use pfc::core::aero::{LiftModel, SurfaceFrame, surface_force};
 use pfc::core::aircraft::Aircraft;
 use pfc::core::engine::EngineModel;
@@ -53,7 +60,33 @@ fn bench_tick(c: &mut Criterion) {
     let propeller = def
         .validate()
         .expect("the propeller bench aircraft validates");
-    bench_tick_of(c, "core_tick_propeller", propeller);
+    bench_tick_of(c, "core_tick_propeller", propeller.clone());
+    bench_block_of(c, "core_tick_block", &common::eight_panel_aircraft());
+    bench_block_of(c, "core_tick_propeller_block", &propeller);
+}
+
+/// The block sizes timed: one aircraft (the plain tick), and blocks of 2, 4 and 8 (a vector of
+/// eight `f32` is AVX's width; four, SSE2's).
+const BLOCKS: [usize; 4] = [1, 2, 4, 8];
+
+/// K independent ticks of `aircraft` per iteration, for each K of [`BLOCKS`], timed as `name/K`
+/// per aircraft-tick.
+fn bench_block_of(c: &mut Criterion, name: &str, aircraft: &Aircraft) {
+    let mut g = c.benchmark_group(name);
+    for k in BLOCKS {
+        let mut flights = common::bench_flights(k);
+        let mut states: Vec<State> = (0..k).map(|_| State::new(aircraft)).collect();
+        let mut outs: Vec<Output> = (0..k).map(|_| Output::new(aircraft)).collect();
+        tick_block(aircraft, &mut flights, &mut states, &mut outs);
+        // Every aircraft of the block ran, and no two computed the same force.
+        assert!(outs.iter().all(|o| o.ran && o.aero_force.norm() > 1.0));
+        assert!(outs.windows(2).all(|w| w[0].aero_force != w[1].aero_force));
+        g.throughput(Throughput::Elements(k as u64));
+        g.bench_function(k.to_string(), |b| {
+            b.iter(|| tick_block(aircraft, &mut flights, &mut states, &mut outs))
+        });
+    }
+    g.finish();
 }
 
 /// One tick of `aircraft` in gusty cruise, timed as `name`.
@@ -82,6 +115,31 @@ fn bench_tick_of(c: &mut Criterion, name: &str, aircraft: Aircraft) {
     assert!(out.ran && out.wind.norm() > 1.0 && state.signals.airspeed_kmh > 150.0);
     assert!(state.engines[0].rpm > 0.0, "{name}: the engine turns");
     c.bench_function(name, |b| b.iter(|| run(&mut state, &mut out)));
+}
+
+/// One tick of each aircraft of a block, one after the other.
+fn tick_block(
+    aircraft: &Aircraft,
+    flights: &mut [common::BenchFlight],
+    states: &mut [State],
+    outs: &mut [Output],
+) {
+    for ((flight, state), out) in flights.iter_mut().zip(states).zip(outs.iter_mut()) {
+        let mut env = Environment {
+            weather: &mut flight.wind,
+            agl: flight.agl,
+        };
+        step(
+            black_box(aircraft),
+            state,
+            black_box(&flight.body),
+            black_box(&flight.inputs),
+            &mut env,
+            black_box(flight.dt),
+            out,
+        );
+    }
+    black_box(&outs[outs.len() - 1].impulses[0]);
 }
 
 criterion_group!(benches, bench_surface, bench_tick);

@@ -198,6 +198,23 @@ pub fn bench_flight() -> BenchFlight {
     }
 }
 
+/// `k` copies of [`bench_flight`] with different bodies, for the block benchmarks
+/// (`core_tick_block/K`): aircraft `j` flies 0.7·j m/s faster, sinks 0.2·j m/s more, banks its
+/// velocity 0.3·j m/s to the side and turns 0.004·j rad/s faster about each axis, so that no two
+/// of them compute the same numbers, while all stay in the same gusty cruise (the same branches of
+/// the tick: attached flow, no guard tripped).
+pub fn bench_flights(k: usize) -> Vec<BenchFlight> {
+    (0..k)
+        .map(|j| {
+            let mut f = bench_flight();
+            let s = j as Real;
+            f.body.linear_velocity += Vec3::new(0.3 * s, -0.2 * s, -0.7 * s);
+            f.body.angular_velocity += Vec3::new(0.004, -0.004, 0.004) * s;
+            f
+        })
+        .collect()
+}
+
 /// The one panel `benches/core_bench.rs` times `surface_force` on: docs/model.md §2's reference
 /// panel on `model` with a quarter of its chord moving, and its airflow, 5° angle of attack at
 /// 50 m/s with 1 m/s of sideslip (it is evaluated at 3° of deflection, ρ = 1.225 kg/m³).
