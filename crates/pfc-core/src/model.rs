@@ -93,6 +93,10 @@ pub fn refresh_signals(
     state.signals = copy.signals;
 }
 
+/// Engines whose wakes fit the small stack buffer of [`step`] (most aircraft have one to four);
+/// more take the buffer of [`MAX_ENGINES`].
+const FEW_ENGINES: usize = 4;
+
 /// Run the flight model for one tick of `dt` seconds (a NaN or negative `dt` counts as 0, one
 /// above [`MAX_TICK_DT`] as that). See the [module docs](self) for the order.
 ///
@@ -134,11 +138,18 @@ pub fn step(
     let air = wind_and_airspeed(def, state, env.weather, raw_agl, &tick, out);
     // Each engine's wake, when panels are in the propellers' slipstream (stage 5 fills them in).
     let slipstream = aircraft.propeller().and_then(Propeller::slipstream);
-    let mut wake_slots;
+    // Slots on the stack, zeroed every tick: four for the usual aircraft (12 bytes each), all
+    // `MAX_ENGINES` only for more engines (zeroing 32 slots was a 384-byte `memset` per tick).
+    let (mut few_slots, mut wake_slots);
+    let n_engines = aircraft.engine_count();
     let wakes: &mut [Wake] = match slipstream {
+        Some(_) if n_engines <= FEW_ENGINES => {
+            few_slots = [Wake::default(); FEW_ENGINES];
+            &mut few_slots[..n_engines]
+        }
         Some(_) => {
             wake_slots = [Wake::default(); MAX_ENGINES];
-            &mut wake_slots[..aircraft.engine_count()]
+            &mut wake_slots[..n_engines]
         }
         None => &mut [],
     };

@@ -271,6 +271,11 @@ pub(crate) fn rows<'py>(
 
 /// Every value finite; the error names the row and column.
 pub(crate) fn check_finite(name: &str, values: &[f32], k: usize) -> Result<()> {
+    // A branch-free pass first (the compiler runs it in vector lanes), and the search for the
+    // first bad value only when there is one: a Fleet's controls are checked every step.
+    if values.iter().fold(true, |ok, v| ok & v.is_finite()) {
+        return Ok(());
+    }
     match values.iter().position(|v| !v.is_finite()) {
         None => Ok(()),
         Some(i) => Err(Error::argument(

@@ -320,12 +320,18 @@ pub(crate) fn control_row(row: &[f32]) -> ControlInputs {
 /// [`ControlInputs::clamped`], in place: what the core will use. Returns whether any value
 /// changed. The values must be finite (the callers check first), so NaN never reaches here.
 pub(crate) fn clamp_control_rows(values: &mut [f32]) -> bool {
+    // The ranges, read from `ControlInputs::clamped` itself (the lowest and highest value of
+    // each column), then one clamp per value with the core's own `math::clamp`: for the finite
+    // values that reach here, the bits of `clamped`, in a loop the compiler can keep inline
+    // (calling `clamped` row by row cost about 100 instructions per aircraft, callgrind).
+    let lo = row_of(&control_row(&[f32::NEG_INFINITY; CTRL]).clamped());
+    let hi = row_of(&control_row(&[f32::INFINITY; CTRL]).clamped());
     let mut changed = false;
     for row in values.chunks_exact_mut(CTRL) {
-        let clamped = row_of(&control_row(row).clamped());
-        if clamped != *row {
-            row.copy_from_slice(&clamped);
-            changed = true;
+        for (k, v) in row.iter_mut().enumerate() {
+            let c = pfc_core::math::clamp(*v, lo[k], hi[k]);
+            changed |= c.to_bits() != v.to_bits();
+            *v = c;
         }
     }
     changed

@@ -192,18 +192,21 @@ impl World {
         self.config.dt
     }
 
+    // The look-ups below build their error only on the error path: `ok_or(Error::..)` built
+    // one and dropped it (out of line: `Error` holds strings) on every call, which a Fleet makes
+    // three times per aircraft-step (about 60 instructions in all, callgrind).
     pub(crate) fn slot(&self, id: AircraftId) -> Result<&Slot, Error> {
-        self.slots
-            .get(id.0 as usize)
-            .and_then(Option::as_ref)
-            .ok_or(Error::UnknownAircraft(id))
+        match self.slots.get(id.0 as usize) {
+            Some(Some(s)) => Ok(s),
+            _ => Err(Error::UnknownAircraft(id)),
+        }
     }
 
     pub(crate) fn slot_mut(&mut self, id: AircraftId) -> Result<&mut Slot, Error> {
-        self.slots
-            .get_mut(id.0 as usize)
-            .and_then(Option::as_mut)
-            .ok_or(Error::UnknownAircraft(id))
+        match self.slots.get_mut(id.0 as usize) {
+            Some(Some(s)) => Ok(s),
+            _ => Err(Error::UnknownAircraft(id)),
+        }
     }
 
     /// An aircraft's flight model (state, last output, inputs).
@@ -264,7 +267,10 @@ impl World {
     /// An aircraft's rigid body.
     pub fn body(&self, id: AircraftId) -> Result<&RigidBody, Error> {
         let h = self.body_handle(id)?;
-        self.bodies.get(h).ok_or(Error::UnknownAircraft(id))
+        match self.bodies.get(h) {
+            Some(b) => Ok(b),
+            None => Err(Error::UnknownAircraft(id)),
+        }
     }
 
     /// An aircraft's body state in the core's types: origin position, orientation, centre-of-mass
