@@ -40,6 +40,13 @@ pub(crate) fn fill_row(s: &Signals, row: &mut [f32]) {
     row[..k].copy_from_slice(&fixed);
     row[k..n].copy_from_slice(&contact);
     let e = s.engine_rpm.len();
+    if let ([rpm], [angle]) = (&s.engine_rpm[..], &s.propeller_angle_deg[..]) {
+        // One engine (most aircraft): two stores, not two `memcpy` calls of 4 bytes each (about
+        // 28 instructions per aircraft-step in a Fleet, callgrind).
+        row[n] = *rpm;
+        row[n + 1] = *angle;
+        return;
+    }
     row[n..n + e].copy_from_slice(&s.engine_rpm);
     row[n + e..n + 2 * e].copy_from_slice(&s.propeller_angle_deg);
 }
