@@ -258,11 +258,14 @@ impl World {
                 agl,
             };
             s.flight.apply(&mut self.bodies, &mut env, h);
+            // The body is looked up once for reading; the rare writes (the strut rays near the
+            // scene, CCD, solver substeps) look it up again (a look-up is about 20 instructions).
+            let mut b = &self.bodies[handle];
             // A strut ray can only hit a scene collider whose box meets the sphere that holds
             // every strut ray; where none does (a small fixed scene), the rays would miss.
             let gear_clear = proximity == Proximity::List && {
                 let r = s.gear_reach + GEAR_MARGIN_M;
-                let c = self.bodies[handle].center_of_mass();
+                let c = b.center_of_mass();
                 let sphere = Aabb::new(c - Vector::splat(r), c + Vector::splat(r));
                 !aabbs.iter().any(|a| a.intersects(&sphere))
             };
@@ -275,17 +278,18 @@ impl World {
                     h,
                     |bodies, ray, max| rays.cast(bodies, Some(handle), ray, max),
                 );
+                b = &self.bodies[handle];
             }
-            let b = &mut self.bodies[handle];
             if b.is_ccd_enabled() != bullets {
-                b.enable_ccd(bullets);
+                self.bodies[handle].enable_ccd(bullets);
+                b = &self.bodies[handle];
             }
             if proximity != Proximity::Off {
                 // Near from a little before the aircraft can reach the scene, far again only well
                 // clear of it, so that its colliders do not flicker at the boundary.
                 let margin = if s.near { FAR_MARGIN_M } else { NEAR_MARGIN_M };
                 s.near = reaches(
-                    &reach_aabb(&self.bodies[handle], s.radius, g, h, margin),
+                    &reach_aabb(b, s.radius, g, h, margin),
                     &self.bodies,
                     &self.colliders,
                 );
@@ -304,9 +308,9 @@ impl World {
             } else {
                 0
             };
-            let b = &mut self.bodies[handle];
             if b.additional_solver_iterations() != extra {
-                b.set_additional_solver_iterations(extra);
+                self.bodies[handle].set_additional_solver_iterations(extra);
+                b = &self.bodies[handle];
             }
             let f = &s.flight;
             free = free
@@ -318,7 +322,7 @@ impl World {
             // An aircraft that is not near is too far from the scene for CCD to matter.
             if self.config.ccd && !ccd && s.near {
                 ccd = reaches(
-                    &reach_aabb(&self.bodies[handle], s.radius, g, h, CCD_MARGIN_M),
+                    &reach_aabb(b, s.radius, g, h, CCD_MARGIN_M),
                     &self.bodies,
                     &self.colliders,
                 );
