@@ -5,6 +5,9 @@ use pfc::math::{Real, Vec3};
 use pfc::prelude::*;
 use pfc::rapier::{AircraftId, AircraftPose, Spawn, World, WorldConfig, presets};
 
+mod common;
+use common::flying;
+
 /// The bits of an aircraft's body state and signals.
 fn bits(world: &World, id: AircraftId) -> Vec<u32> {
     let b = world.body_state(id).unwrap();
@@ -20,22 +23,6 @@ fn bits(world: &World, id: AircraftId) -> Vec<u32> {
 
 fn windy() -> Box<ConstantWind> {
     Box::new(ConstantWind::from_direction(8.0, 300.0))
-}
-
-/// A trainer in flight with fixed controls, in gusty wind, with a given gust seed.
-fn flying(position: Vec3, seed: Real) -> Spawn {
-    Spawn::new(AircraftPose::from_attitude(position, 30.0, 2.0, 5.0))
-        .forward_speed(48.0)
-        .gust_seed(seed)
-        .engine_rpm(2000.0)
-        .controls(ControlInputs {
-            pitch: 0.05,
-            roll: 0.1,
-            yaw: -0.05,
-            throttle: 0.6,
-            flaps: 0.0,
-            ..Default::default()
-        })
 }
 
 #[test]
@@ -181,18 +168,7 @@ fn golden_digest_after_ten_thousand_steps() {
             seed: 42,
             ..Default::default()
         });
-        w.set_weather(windy());
-        let trainer = std::sync::Arc::new(presets::trainer());
-        let g = pfc::rapier::world::gear_height(&trainer);
-        w.spawn(trainer.clone(), &flying(Vec3::new(0.0, 400.0, 0.0), 0.3));
-        w.spawn(
-            trainer,
-            &Spawn::on_runway(g).controls(ControlInputs {
-                throttle: 1.0,
-                pitch: 0.2,
-                ..Default::default()
-            }),
-        );
+        common::golden_scene(&mut w);
         for _ in 0..10_000 {
             w.step();
         }

@@ -9,12 +9,13 @@
 //! (free), and a glide from 60 m (free) down to a touchdown and roll-out (rapier).
 
 use pfc::core::trim::TrimTarget;
-use pfc::core::wind::ConstantWind;
 use pfc::math::{Real, Vec3};
 use pfc::prelude::*;
 use pfc::rapier::pilot::{MissionConfig, ScriptedFlight};
 use pfc::rapier::rapier3d::prelude::Vector;
 use pfc::rapier::world::gear_height;
+mod common;
+
 use pfc::rapier::{
     AircraftId, AircraftPose, FarColliders, Spawn, World, WorldConfig, presets, trim,
 };
@@ -278,39 +279,7 @@ fn the_speed_cap_and_a_nan_teleport_are_rapiers_in_free_flight() {
 #[test]
 fn two_aircraft_ten_thousand_steps_in_gusts_give_rapiers_bits() {
     let mut p = Pair::new();
-    let trainer = std::sync::Arc::new(presets::trainer());
-    let g = gear_height(&trainer);
-    p.both(|w| {
-        w.set_weather(Box::new(ConstantWind::from_direction(8.0, 300.0)));
-        w.spawn(
-            trainer.clone(),
-            &Spawn::new(AircraftPose::from_attitude(
-                Vec3::new(0.0, 400.0, 0.0),
-                30.0,
-                2.0,
-                5.0,
-            ))
-            .forward_speed(48.0)
-            .gust_seed(0.3)
-            .engine_rpm(2000.0)
-            .controls(ControlInputs {
-                pitch: 0.05,
-                roll: 0.1,
-                yaw: -0.05,
-                throttle: 0.6,
-                flaps: 0.0,
-                ..Default::default()
-            }),
-        );
-        w.spawn(
-            trainer.clone(),
-            &Spawn::on_runway(g).controls(ControlInputs {
-                throttle: 1.0,
-                pitch: 0.2,
-                ..Default::default()
-            }),
-        )
-    });
+    p.both(common::golden_scene);
     let mut free = 0;
     for k in 0..10_000 {
         free += usize::from(p.step(k));
