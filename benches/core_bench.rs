@@ -22,7 +22,7 @@ use pfc::core::aero::{LiftModel, SurfaceFrame, surface_force};
 use pfc::core::aircraft::Aircraft;
 use pfc::core::engine::EngineModel;
 use pfc::core::math::rad;
-use pfc::core::model::{Environment, Output, State, step};
+use pfc::core::model::{Output, State};
 
 /// The core's test helpers, for the 8-panel aircraft, the flight and the panel measured here
 /// (written once, there).
@@ -95,19 +95,7 @@ fn bench_tick_of(c: &mut Criterion, name: &str, aircraft: Aircraft) {
     let mut out = Output::new(&aircraft);
     let mut flight = common::bench_flight();
     let mut run = |state: &mut State, out: &mut Output| {
-        let mut env = Environment {
-            weather: &mut flight.wind,
-            agl: flight.agl,
-        };
-        step(
-            black_box(&aircraft),
-            state,
-            black_box(&flight.body),
-            black_box(&flight.inputs),
-            &mut env,
-            black_box(flight.dt),
-            out,
-        );
+        flight.tick(&aircraft, state, out);
         black_box(&out.impulses[0]);
     };
     // One tick first, checked here, so that a filter that skips this bench skips the check too.
@@ -125,19 +113,7 @@ fn tick_block(
     outs: &mut [Output],
 ) {
     for ((flight, state), out) in flights.iter_mut().zip(states).zip(outs.iter_mut()) {
-        let mut env = Environment {
-            weather: &mut flight.wind,
-            agl: flight.agl,
-        };
-        step(
-            black_box(aircraft),
-            state,
-            black_box(&flight.body),
-            black_box(&flight.inputs),
-            &mut env,
-            black_box(flight.dt),
-            out,
-        );
+        flight.tick(aircraft, state, out);
     }
     black_box(&outs[outs.len() - 1].impulses[0]);
 }

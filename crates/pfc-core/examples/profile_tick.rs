@@ -26,7 +26,7 @@ use pfc_core::aero::{LiftModel, SurfaceFrame, surface_force};
 use pfc_core::aircraft::{Aircraft, AirflowMode};
 use pfc_core::engine::EngineModel;
 use pfc_core::math::rad;
-use pfc_core::model::{Environment, Output, State, step};
+use pfc_core::model::{Output, State};
 
 /// The integration tests' reference aircraft, the same file the benchmark reads.
 #[path = "../tests/common/mod.rs"]
@@ -68,19 +68,7 @@ fn ticks(aircraft: &Aircraft, n: usize) {
     let mut out = Output::new(aircraft);
     let mut flight = common::bench_flight();
     timed(n, || {
-        let mut env = Environment {
-            weather: &mut flight.wind,
-            agl: flight.agl,
-        };
-        step(
-            black_box(aircraft),
-            &mut state,
-            black_box(&flight.body),
-            black_box(&flight.inputs),
-            &mut env,
-            black_box(flight.dt),
-            &mut out,
-        );
+        flight.tick(aircraft, &mut state, &mut out);
         black_box(&out.impulses[0]);
     });
     assert!(out.ran && state.signals.airspeed_kmh > 150.0 && state.engines[0].rpm > 0.0);
@@ -93,19 +81,7 @@ fn block(aircraft: &Aircraft, k: usize, n: usize) {
     let mut outs: Vec<Output> = (0..k).map(|_| Output::new(aircraft)).collect();
     timed(n, || {
         for ((flight, state), out) in flights.iter_mut().zip(&mut states).zip(&mut outs) {
-            let mut env = Environment {
-                weather: &mut flight.wind,
-                agl: flight.agl,
-            };
-            step(
-                black_box(aircraft),
-                state,
-                black_box(&flight.body),
-                black_box(&flight.inputs),
-                &mut env,
-                black_box(flight.dt),
-                out,
-            );
+            flight.tick(aircraft, state, out);
         }
         black_box(&outs[k - 1].impulses[0]);
     });

@@ -172,6 +172,28 @@ pub struct BenchFlight {
     pub dt: Real,
 }
 
+impl BenchFlight {
+    /// One tick of `aircraft` in this flight, writing `state` and `out`: what the benchmark times
+    /// and `profile_tick` counts. The aircraft, the body, the inputs and dt pass through
+    /// `black_box`, so that the compiler cannot fold the constant flight into the tick.
+    #[inline(always)]
+    pub fn tick(&mut self, aircraft: &Aircraft, state: &mut State, out: &mut Output) {
+        let mut env = Environment {
+            weather: &mut self.wind,
+            agl: self.agl,
+        };
+        step(
+            std::hint::black_box(aircraft),
+            state,
+            std::hint::black_box(&self.body),
+            std::hint::black_box(&self.inputs),
+            &mut env,
+            std::hint::black_box(self.dt),
+            out,
+        );
+    }
+}
+
 /// [`BenchFlight`]'s numbers.
 pub fn bench_flight() -> BenchFlight {
     BenchFlight {
